@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package posesynth needs to build, test and run.
+# Non-interactive; installs only what is missing; uses sudo when not root.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git clang-format
+  libeigen3-dev libceres-dev libopencv-dev
+  libosmesa6-dev libgl-dev libassimp-dev
+  libgflags-dev libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libtorch-dev nlohmann-json3-dev libnanoflann-dev libmeshoptimizer-dev
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "${package}" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("${package}")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages are installed."
+  exit 0
+fi
+
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then
+  sudo="sudo"
+fi
+echo "install_deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+${sudo} apt-get update -qq
+${sudo} apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "install_deps: done."

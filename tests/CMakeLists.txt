@@ -1,0 +1,40 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# tests/<module>/*_test.cc form the test program posesynth_<module>_tests.
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${test_dirs})
+  get_filename_component(module ${dir} NAME)
+  if(NOT IS_DIRECTORY ${dir} OR module STREQUAL "data" OR module STREQUAL "benchmarks")
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cc ${dir}/*_testing.cc)
+  if(NOT sources OR NOT TARGET posesynth_${module})
+    continue()
+  endif()
+  set(target posesynth_${module}_tests)
+  add_executable(${target} ${sources})
+  target_compile_options(${target} PRIVATE ${POSESYNTH_WARNINGS})
+  target_link_libraries(${target} PRIVATE posesynth GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+      POSESYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      POSESYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      POSESYNTH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endforeach()
+
+if(POSESYNTH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB benchmark_sources CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*_benchmark.cc)
+  foreach(source ${benchmark_sources})
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_compile_options(${name} PRIVATE ${POSESYNTH_WARNINGS})
+    target_link_libraries(${name} PRIVATE posesynth benchmark::benchmark_main)
+    target_compile_definitions(${name} PRIVATE
+        POSESYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  endforeach()
+endif()
