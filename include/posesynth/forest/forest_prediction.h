@@ -1,0 +1,35 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace posesynth {
+
+// What the forest of Brachmann et al. 2014 says about one object in one
+// image (Krull et al. 2015, Sec. 2.1 and Fig. 2b). All images have the size
+// of the input image.
+struct ObjectPrediction {
+  int obj_id = 0;
+  // p(c | pixel): the trees' class distributions combined into one object
+  // probability, CV_32FC1 in [0, 1].
+  cv::Mat probability;
+  // Per tree t: p_t(c | pixel), CV_32FC1 (the channel "tree giving the highest
+  // object probability" of the CNN energy reads it).
+  std::vector<cv::Mat> tree_probability;
+  // Per tree t: the object coordinate of the leaf's largest mode for this
+  // object, CV_32FC3 in mm in the object's frame; NaN in all three channels
+  // where the leaf holds no mode for the object (or the pixel has no depth).
+  std::vector<cv::Mat> tree_coordinates_mm;
+
+  int num_trees() const { return static_cast<int>(tree_coordinates_mm.size()); }
+};
+
+// The forest's output for a whole RGB-D image, one entry per object it knows.
+struct ForestPrediction {
+  std::vector<ObjectPrediction> objects;
+
+  // Throws posesynth::Error when the forest was not trained for obj_id.
+  const ObjectPrediction& ForObject(int obj_id) const;
+};
+
+}  // namespace posesynth

@@ -1,0 +1,80 @@
+#pragma once
+
+#include <map>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "posesynth/core/camera.h"
+#include "posesynth/io/bop_scene.h"
+#include "posesynth/io/mesh.h"
+#include "posesynth/io/models_info.h"
+
+namespace posesynth {
+
+// One image of a BOP scene with what is known about it. depth_mm is empty
+// when the dataset has no depth images (e.g. RGB-only frames), rgb when it
+// has no colour images; gt_info is empty when scene_gt_info.json is absent.
+struct Frame {
+  int scene_id = 0;
+  int im_id = 0;
+  Camera camera;
+  double depth_scale = 1.0;
+  cv::Mat rgb;       // CV_8UC3 BGR
+  cv::Mat depth_mm;  // CV_32FC1
+  std::vector<GroundTruthInstance> gt;
+  std::vector<InstanceInfo> gt_info;  // same order as gt
+};
+
+// A known object: its full mesh (for metrics) and its models_info entry.
+struct ObjectModel {
+  int obj_id = 0;
+  Mesh mesh;
+  ModelInfo info;
+};
+
+// A dataset in the BOP layout:
+//   <root>/models/obj_<obj_id:06d>.ply, <root>/models/models_info.json
+//   <root>/models_eval/...            (optional; preferred for metrics)
+//   <root>/<split>/<scene_id:06d>/scene_gt.json, scene_camera.json,
+//       scene_gt_info.json, rgb/<im_id:06d>.png, depth/<im_id:06d>.png,
+//       mask/<im_id:06d>_<gt_index:06d>.png, mask_visib/...
+// The image size comes from the rgb or depth image (they must agree) or,
+// without images, from <root>/camera.json ("width", "height").
+class BopDataset {
+ public:
+  // Throws posesynth::Error if root does not exist.
+  explicit BopDataset(std::string root);
+
+  const std::string& root() const { return root_; }
+  std::string ScenePath(const std::string& split, int scene_id) const;
+  std::string ModelPath(int obj_id) const;      // models/obj_XXXXXX.ply
+  std::string EvalModelPath(int obj_id) const;  // models_eval/ if present
+
+  std::vector<int> SceneIds(const std::string& split) const;  // sorted
+  std::vector<int> ImageIds(const std::string& split, int scene_id) const;
+
+  // Reads the scene's JSON files (cached) and the frame's images. Throws
+  // posesynth::Error naming the file at fault, and when the depth image's
+  // size differs from the colour image's.
+  Frame LoadFrame(const std::string& split, int scene_id, int im_id) const;
+
+  const ModelsInfo& models_info() const;        // models/models_info.json
+  ObjectModel LoadModel(int obj_id) const;      // models/ mesh
+  ObjectModel LoadEvalModel(int obj_id) const;  // models_eval/ or models/
+
+ private:
+  struct SceneFiles {
+    SceneGroundTruth gt;
+    SceneCameras cameras;
+    SceneGroundTruthInfo gt_info;
+  };
+  const SceneFiles& Scene(const std::string& split, int scene_id) const;
+
+  std::string root_;
+  mutable std::map<std::string, SceneFiles> scenes_;
+  mutable ModelsInfo models_info_;
+  mutable bool models_info_loaded_ = false;
+};
+
+}  // namespace posesynth
