@@ -1,0 +1,33 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "posesynth/core/pose.h"
+#include "posesynth/core/rng.h"
+#include "posesynth/energy/energy.h"
+
+namespace posesynth {
+
+// A pose with its energy.
+struct ScoredPose {
+  Pose pose;
+  double energy = 0.0;
+};
+
+// What follows the RANSAC hypothesis stage of the PoseEstimator: from the
+// scored hypotheses (sorted by increasing energy) to the final estimate.
+// "none" takes the best hypothesis; "inlier" is Brachmann et al. 2014's
+// inlier re-estimation of the best 25; Ceres and other schemes refine
+// continuously. A scheme never returns a pose of higher energy than the best
+// hypothesis it was given.
+class RefinementScheme {
+ public:
+  virtual ~RefinementScheme() = default;
+  virtual std::string name() const = 0;
+  virtual ScoredPose Refine(const Observation& observation, Energy& energy,
+                            const std::vector<ScoredPose>& hypotheses,
+                            Rng& rng) = 0;
+};
+
+}  // namespace posesynth
