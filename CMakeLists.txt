@@ -47,7 +47,18 @@ function(posesynth_module name)
       $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_compile_options(${target} PRIVATE ${POSESYNTH_WARNINGS})
-  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  # A module below that has no sources yet is skipped; its headers still come
+  # through the shared include directory.
+  foreach(scope PUBLIC PRIVATE)
+    set(deps)
+    foreach(dep ${ARG_${scope}})
+      if(dep MATCHES "^posesynth_" AND NOT TARGET ${dep})
+        continue()
+      endif()
+      list(APPEND deps ${dep})
+    endforeach()
+    target_link_libraries(${target} ${scope} ${deps})
+  endforeach()
   set(POSESYNTH_MODULES ${POSESYNTH_MODULES} ${target} PARENT_SCOPE)
 endfunction()
 
@@ -60,7 +71,7 @@ posesynth_module(eval PUBLIC posesynth_io PRIVATE nanoflann::nanoflann
 posesynth_module(render PUBLIC posesynth_io PRIVATE ${OSMESA_LIBRARIES})
 posesynth_module(synth PUBLIC posesynth_render posesynth_io
                  PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
-posesynth_module(forest PUBLIC posesynth_io PRIVATE OpenMP::OpenMP_CXX)
+posesynth_module(forest PUBLIC posesynth_io PRIVATE posesynth_render OpenMP::OpenMP_CXX)
 posesynth_module(cnn PUBLIC posesynth_core PRIVATE ${TORCH_LIBRARIES})
 posesynth_module(energy PUBLIC posesynth_forest posesynth_render posesynth_cnn)
 posesynth_module(estimate PUBLIC posesynth_energy PRIVATE OpenMP::OpenMP_CXX)
