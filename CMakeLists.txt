@@ -49,6 +49,9 @@ function(posesynth_module name)
   target_compile_options(${target} PRIVATE ${POSESYNTH_WARNINGS})
   # A module below that has no sources yet is skipped; its headers still come
   # through the shared include directory.
+  if(NOT name STREQUAL "core")
+    target_link_libraries(${target} PUBLIC posesynth_core)
+  endif()
   foreach(scope PUBLIC PRIVATE)
     set(deps)
     foreach(dep ${ARG_${scope}})
