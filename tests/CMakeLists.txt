@@ -6,7 +6,8 @@ file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   get_filename_component(module ${dir} NAME)
-  if(NOT IS_DIRECTORY ${dir} OR module STREQUAL "data" OR module STREQUAL "benchmarks")
+  if(NOT IS_DIRECTORY ${dir} OR module STREQUAL "data" OR module STREQUAL "benchmarks"
+     OR module STREQUAL "install")
     continue()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cc ${dir}/*_testing.cc)
@@ -38,3 +39,8 @@ if(POSESYNTH_BUILD_BENCHMARKS)
         POSESYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   endforeach()
 endif()
+
+# cmake --install gives a package that another project can find_package().
+add_test(NAME InstallAndFindPackage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
