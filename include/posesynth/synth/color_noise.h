@@ -1,0 +1,31 @@
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "posesynth/core/rng.h"
+#include "posesynth/render/renderer.h"
+
+namespace posesynth {
+
+// Random lighting and an RGB sensor's imperfections.
+struct ColorNoiseConfig {
+  double min_ambient = 0.25, max_ambient = 0.55;
+  double min_diffuse = 0.4, max_diffuse = 0.8;
+  // The light comes from within this angle of the camera's viewing axis.
+  double max_light_angle_deg = 70.0;
+  double gain_sigma = 0.06;        // per channel, multiplicative
+  double brightness_sigma = 0.08;  // all channels, multiplicative
+  double max_blur_sigma_px = 0.8;  // Gaussian blur, sigma ~ U(0, max)
+  double noise_sigma = 3.0;        // additive Gaussian, in 0..255 units
+};
+
+// Lambert + ambient shading with a random light (the renderer's model).
+ShadingOptions RandomShading(const ColorNoiseConfig& config, Rng& rng);
+
+// A camera's image of the rendered colours bgr (CV_8UC3): colour jitter
+// c' = brightness * gain_c * c, a slight Gaussian blur, additive Gaussian
+// noise, rounded and clamped to 0..255.
+cv::Mat ApplyColorNoise(const cv::Mat& bgr, const ColorNoiseConfig& config,
+                        Rng& rng);
+
+}  // namespace posesynth
