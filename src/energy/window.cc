@@ -29,6 +29,15 @@ RenderWindow ObjectWindow(const Camera& camera, const Pose& pose,
   return window;
 }
 
+cv::Point WindowSamplePixel(const RenderWindow& window, int out_col,
+                            int out_row) {
+  const double scale_x = window.width / window.output_width;
+  const double scale_y = window.height / window.output_height;
+  return cv::Point(
+      static_cast<int>(std::floor(window.x0 + (out_col + 0.5) * scale_x)),
+      static_cast<int>(std::floor(window.y0 + (out_row + 0.5) * scale_y)));
+}
+
 cv::Mat CutOut(const cv::Mat& image, const RenderWindow& window,
                double outside) {
   if (window.output_width <= 0 || window.output_height <= 0) {
@@ -36,14 +45,11 @@ cv::Mat CutOut(const cv::Mat& image, const RenderWindow& window,
   }
   cv::Mat map_x(window.output_height, window.output_width, CV_32FC1);
   cv::Mat map_y(window.output_height, window.output_width, CV_32FC1);
-  const double scale_x = window.width / window.output_width;
-  const double scale_y = window.height / window.output_height;
   for (int row = 0; row < window.output_height; ++row) {
     for (int col = 0; col < window.output_width; ++col) {
-      map_x.at<float>(row, col) = static_cast<float>(
-          std::floor(window.x0 - 0.5 + (col + 0.5) * scale_x + 0.5));
-      map_y.at<float>(row, col) = static_cast<float>(
-          std::floor(window.y0 - 0.5 + (row + 0.5) * scale_y + 0.5));
+      const cv::Point pixel = WindowSamplePixel(window, col, row);
+      map_x.at<float>(row, col) = static_cast<float>(pixel.x);
+      map_y.at<float>(row, col) = static_cast<float>(pixel.y);
     }
   }
   cv::Mat result;

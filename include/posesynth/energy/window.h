@@ -18,6 +18,12 @@ namespace posesynth {
 RenderWindow ObjectWindow(const Camera& camera, const Pose& pose,
                           double diameter_mm, int max_output_px);
 
+// The image pixel (col, row) that output pixel (out_col, out_row) of the
+// window samples: the pixel nearest to the point given below (it may lie
+// outside the image).
+cv::Point WindowSamplePixel(const RenderWindow& window, int out_col,
+                            int out_row);
+
 // The window's part of an image, resampled to the window's output size by
 // nearest neighbour (so depth and labels are never blended across edges):
 // output pixel (col, row) takes the image pixel nearest to

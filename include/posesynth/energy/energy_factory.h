@@ -1,0 +1,26 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "posesynth/energy/brachmann_energy.h"
+#include "posesynth/energy/energy.h"
+
+namespace posesynth {
+
+// What any energy the factory makes may need. Each energy reads its part.
+struct EnergyFactoryConfig {
+  BrachmannEnergyConfig brachmann;
+};
+
+// The energies by name: "brachmann" (BrachmannEnergy). Throws
+// posesynth::Error naming the known energies for any other name. Each call
+// makes a new instance (one per thread: energies render).
+std::unique_ptr<Energy> MakeEnergy(const std::string& name,
+                                   const EnergyFactoryConfig& config);
+
+// The names MakeEnergy accepts.
+std::vector<std::string> EnergyNames();
+
+}  // namespace posesynth

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <map>
+#include <memory>
+#include <tuple>
+
+#include "posesynth/core/camera.h"
+#include "posesynth/core/pose.h"
+#include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/renderer.h"
+
+namespace posesynth {
+
+// Renders one object model at a pose in a window of the image (the
+// synthesis step of analysis-by-synthesis). Meshes are decimated to at most
+// max_triangles (rendering costs about 0.12 us per triangle) and uploaded
+// once per model, keyed by obj_id and mesh size. Owns an OpenGL context: one
+// instance per thread.
+class ObjectRenderer {
+ public:
+  ObjectRenderer(int max_window_px, int max_triangles);
+  ~ObjectRenderer();
+  ObjectRenderer(const ObjectRenderer&) = delete;
+  ObjectRenderer& operator=(const ObjectRenderer&) = delete;
+
+  // The model at `pose` in `window` (output at most max_window_px a side;
+  // throws posesynth::Error when larger). Label 1 marks the object.
+  RenderOutput Render(const Camera& camera, const ObjectModel& model,
+                      const Pose& pose, const RenderWindow& window);
+
+  int max_window_px() const { return max_window_px_; }
+
+ private:
+  int MeshId(const ObjectModel& model);
+
+  int max_window_px_;
+  int max_triangles_;
+  std::unique_ptr<Renderer> renderer_;  // made on first use
+  std::map<std::tuple<int, size_t, size_t>, int> mesh_ids_;
+};
+
+}  // namespace posesynth
