@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -41,6 +42,10 @@ struct ObjectModel {
 //       mask/<im_id:06d>_<gt_index:06d>.png, mask_visib/...
 // The image size comes from the rgb or depth image (they must agree) or,
 // without images, from <root>/camera.json ("width", "height").
+// scene_camera.json is required; scene_gt.json and scene_gt_info.json are
+// optional (test splits without annotations), but when present they must
+// list every image of scene_camera.json. Colour images are rgb/*.png or, as
+// in BOP's PBR training sets, rgb/*.jpg. All methods are thread-safe.
 class BopDataset {
  public:
   // Throws posesynth::Error if root does not exist.
@@ -56,10 +61,13 @@ class BopDataset {
 
   // Reads the scene's JSON files (cached) and the frame's images. Throws
   // posesynth::Error naming the file at fault, and when the depth image's
-  // size differs from the colour image's.
+  // size differs from the colour image's. Image ids are those of
+  // scene_camera.json.
   Frame LoadFrame(const std::string& split, int scene_id, int im_id) const;
 
-  const ModelsInfo& models_info() const;        // models/models_info.json
+  const ModelsInfo& models_info() const;  // models/models_info.json (cached)
+  // The mesh (read on every call) and the models_info.json entry of obj_id;
+  // throws when either is missing.
   ObjectModel LoadModel(int obj_id) const;      // models/ mesh
   ObjectModel LoadEvalModel(int obj_id) const;  // models_eval/ or models/
 
@@ -68,13 +76,17 @@ class BopDataset {
     SceneGroundTruth gt;
     SceneCameras cameras;
     SceneGroundTruthInfo gt_info;
+    bool has_gt = false;       // scene_gt.json present
+    bool has_gt_info = false;  // scene_gt_info.json present
   };
   const SceneFiles& Scene(const std::string& split, int scene_id) const;
+  ObjectModel ReadObjectModel(int obj_id, const std::string& mesh_path) const;
 
+  // Scene files and models_info, read once on first use. Guarded by a mutex,
+  // so that frames may be loaded from several threads; shared by copies.
+  struct Cache;
   std::string root_;
-  mutable std::map<std::string, SceneFiles> scenes_;
-  mutable ModelsInfo models_info_;
-  mutable bool models_info_loaded_ = false;
+  std::shared_ptr<Cache> cache_;
 };
 
 }  // namespace posesynth
