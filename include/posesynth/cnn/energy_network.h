@@ -1,0 +1,77 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "posesynth/cnn/cnn_architecture.h"
+#include "posesynth/cnn/cnn_input.h"
+#include "posesynth/cnn/weights_file.h"
+#include "posesynth/core/rng.h"
+
+namespace posesynth {
+
+// The CNN f(x, r(H); theta) of Krull et al. 2015, Sec. 3.3, whose single
+// output is the energy E(H, x; theta) (Eq. 2). Layers as CnnArchitecture
+// describes; tanh after every convolution and every hidden fully connected
+// layer, none after the output. libtorch (float32, CPU, channels_last)
+// stays behind this interface.
+//
+// Parameters() order: for each layer C1 C2 C3 C4 F1 F2 F3, its weight
+// (conv: out x in x 3 x 3; fc: out x in, row-major) and then its bias.
+//
+// Training (Sec. 3.4): AccumulateGradient adds d(sum_k w_k E_k)/d theta for
+// a weighted batch to a gradient buffer, so that the maximum-likelihood
+// gradient  dE(H_gt) - (1/N) sum_k dE(H_k)  is one call with weights
+// (+1, -1/N, ..., -1/N); SgdStep then sets theta <- theta - rate * buffer.
+class EnergyNetwork {
+ public:
+  // Random weights, drawn from rng as PyTorch's default initialisation:
+  // weights and biases ~ U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
+  // max_batch bounds how many inputs one forward pass takes (bigger
+  // batches are split, which bounds memory at 100x100 inputs).
+  EnergyNetwork(const CnnArchitecture& architecture, Rng& rng,
+                int max_batch = 32);
+  // Loads weights written by Save; throws posesynth::Error on a bad file.
+  static EnergyNetwork Load(const std::string& path, int max_batch = 32);
+  ~EnergyNetwork();
+  EnergyNetwork(EnergyNetwork&&) noexcept;
+  EnergyNetwork& operator=(EnergyNetwork&&) noexcept;
+
+  const CnnArchitecture& architecture() const;
+  int64_t num_parameters() const;
+  // The header of the file this network was loaded from, or the one given
+  // to SetHeader (Save writes it).
+  const WeightsHeader& header() const;
+  void SetHeader(const std::string& training_config, uint64_t seed);
+
+  // The energies of all inputs (one per batch entry). Throws
+  // posesynth::Error when the input's channels or size differ from the
+  // architecture's.
+  std::vector<double> Forward(const CnnInput& input) const;
+
+  // Adds d(sum_k weights[k] E_k)/d theta to the gradient buffer and returns
+  // the energies E_k.
+  std::vector<double> AccumulateGradient(const CnnInput& input,
+                                         const std::vector<double>& weights);
+  void ZeroGradient();
+  std::vector<float> Gradient() const;  // Parameters() order
+  // theta <- theta - learning_rate * gradient buffer.
+  void SgdStep(double learning_rate);
+
+  std::vector<float> Parameters() const;
+  // Throws posesynth::Error on a wrong count.
+  void SetParameters(const std::vector<float>& parameters);
+  // Multiplies the output layer's weights and bias by factor (Sec. 4.2:
+  // "the random weights of the last layer were multiplied by factor 1000").
+  void ScaleOutputLayer(double factor);
+
+  void Save(const std::string& path) const;
+
+ private:
+  struct Impl;
+  explicit EnergyNetwork(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace posesynth

@@ -1,0 +1,260 @@
+#include "posesynth/cnn/energy_network.h"
+
+#include <torch/torch.h>
+
+#include <cmath>
+
+#include "posesynth/core/error.h"
+
+namespace posesynth {
+namespace {
+
+constexpr int kNumLayers = 7;  // C1..C4, F1..F3
+constexpr int kNumConvLayers = 4;
+
+struct LayerShape {
+  std::vector<int64_t> weight;
+  int64_t fan_in;
+  int64_t out;
+};
+
+std::vector<LayerShape> LayerShapes(const CnnArchitecture& a) {
+  const int64_t conv_in[kNumConvLayers] = {a.input_channels, a.conv1, a.conv2,
+                                           a.conv3};
+  const int64_t conv_out[kNumConvLayers] = {a.conv1, a.conv2, a.conv3, a.conv4};
+  std::vector<LayerShape> shapes;
+  for (int i = 0; i < kNumConvLayers; ++i) {
+    shapes.push_back(
+        {{conv_out[i], conv_in[i], 3, 3}, 9 * conv_in[i], conv_out[i]});
+  }
+  const int64_t fc_in[3] = {a.conv4, a.fc1, a.fc2};
+  const int64_t fc_out[3] = {a.fc1, a.fc2, 1};
+  for (int i = 0; i < 3; ++i) {
+    shapes.push_back({{fc_out[i], fc_in[i]}, fc_in[i], fc_out[i]});
+  }
+  return shapes;
+}
+
+}  // namespace
+
+struct EnergyNetwork::Impl {
+  CnnArchitecture architecture;
+  WeightsHeader header;
+  int max_batch = 32;
+  // Weight and bias of each layer, leaves of the autograd graph; the
+  // convolution weights in channels_last layout (10-30% faster, DESIGN.md).
+  std::vector<torch::Tensor> parameters;
+
+  void Allocate() {
+    for (const LayerShape& shape : LayerShapes(architecture)) {
+      torch::Tensor weight = torch::zeros(shape.weight);
+      if (shape.weight.size() == 4) {
+        weight = weight.contiguous(torch::MemoryFormat::ChannelsLast);
+      }
+      parameters.push_back(weight.set_requires_grad(true));
+      parameters.push_back(torch::zeros({shape.out}).set_requires_grad(true));
+    }
+  }
+
+  // x: n x C x S x S (channels_last) -> n energies.
+  torch::Tensor Forward(const torch::Tensor& x) const {
+    const auto& p = parameters;
+    torch::Tensor h = torch::tanh(torch::conv2d(x, p[0], p[1]));
+    h = torch::tanh(torch::conv2d(h, p[2], p[3]));
+    h = torch::max_pool2d(h, {2, 2}, {2, 2});
+    h = torch::tanh(torch::conv2d(h, p[4], p[5]));
+    h = torch::tanh(torch::conv2d(h, p[6], p[7]));
+    h = torch::amax(h, {2, 3});  // max-pool over the remaining image
+    h = torch::tanh(torch::linear(h, p[8], p[9]));
+    h = torch::tanh(torch::linear(h, p[10], p[11]));
+    return torch::linear(h, p[12], p[13]).squeeze(1);
+  }
+
+  torch::Tensor InputTensor(const CnnInput& input) const {
+    if (input.channels != architecture.input_channels ||
+        input.size_px != architecture.input_size_px || input.batch < 0 ||
+        input.values.size() != input.batch * input.ImageSize()) {
+      throw Error("EnergyNetwork: input of " + std::to_string(input.batch) +
+                  " x " + std::to_string(input.channels) + " x " +
+                  std::to_string(input.size_px) + "^2 (" +
+                  std::to_string(input.values.size()) +
+                  " values) does not fit the network (" +
+                  architecture.ToString() + ")");
+    }
+    return torch::from_blob(
+        const_cast<float*>(input.values.data()),
+        {input.batch, input.channels, input.size_px, input.size_px},
+        torch::kFloat32);
+  }
+};
+
+EnergyNetwork::EnergyNetwork(std::unique_ptr<Impl> impl)
+    : impl_(std::move(impl)) {}
+
+EnergyNetwork::EnergyNetwork(const CnnArchitecture& architecture, Rng& rng,
+                             int max_batch)
+    : impl_(std::make_unique<Impl>()) {
+  architecture.Validate();
+  if (max_batch <= 0) throw Error("EnergyNetwork: max_batch must be positive");
+  impl_->architecture = architecture;
+  impl_->header.architecture = architecture;
+  impl_->max_batch = max_batch;
+  impl_->Allocate();
+  std::vector<float> values;
+  values.reserve(architecture.NumParameters());
+  for (const LayerShape& shape : LayerShapes(architecture)) {
+    const double bound = 1.0 / std::sqrt(static_cast<double>(shape.fan_in));
+    int64_t weights = 1;
+    for (int64_t d : shape.weight) weights *= d;
+    for (int64_t i = 0; i < weights + shape.out; ++i) {
+      values.push_back(static_cast<float>(rng.Uniform(-bound, bound)));
+    }
+  }
+  SetParameters(values);
+}
+
+EnergyNetwork EnergyNetwork::Load(const std::string& path, int max_batch) {
+  WeightsBlock block = ReadWeightsFile(path);
+  Rng unused(0);
+  EnergyNetwork network(block.header.architecture, unused, max_batch);
+  network.SetParameters(block.parameters);
+  network.impl_->header = block.header;
+  return network;
+}
+
+EnergyNetwork::~EnergyNetwork() = default;
+EnergyNetwork::EnergyNetwork(EnergyNetwork&&) noexcept = default;
+EnergyNetwork& EnergyNetwork::operator=(EnergyNetwork&&) noexcept = default;
+
+const CnnArchitecture& EnergyNetwork::architecture() const {
+  return impl_->architecture;
+}
+
+int64_t EnergyNetwork::num_parameters() const {
+  int64_t count = 0;
+  for (const torch::Tensor& p : impl_->parameters) count += p.numel();
+  return count;
+}
+
+const WeightsHeader& EnergyNetwork::header() const { return impl_->header; }
+
+void EnergyNetwork::SetHeader(const std::string& training_config,
+                              uint64_t seed) {
+  impl_->header.training_config = training_config;
+  impl_->header.seed = seed;
+}
+
+std::vector<double> EnergyNetwork::Forward(const CnnInput& input) const {
+  const torch::Tensor x = impl_->InputTensor(input);
+  torch::NoGradGuard no_grad;
+  std::vector<double> energies;
+  energies.reserve(input.batch);
+  for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
+    const int64_t n = std::min<int64_t>(impl_->max_batch, input.batch - start);
+    const torch::Tensor chunk =
+        x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast);
+    const torch::Tensor out = impl_->Forward(chunk).to(torch::kFloat64);
+    const double* values = out.data_ptr<double>();
+    energies.insert(energies.end(), values, values + n);
+  }
+  return energies;
+}
+
+std::vector<double> EnergyNetwork::AccumulateGradient(
+    const CnnInput& input, const std::vector<double>& weights) {
+  if (static_cast<int>(weights.size()) != input.batch) {
+    throw Error(
+        "EnergyNetwork::AccumulateGradient: " + std::to_string(weights.size()) +
+        " weights for a batch of " + std::to_string(input.batch));
+  }
+  const torch::Tensor x = impl_->InputTensor(input);
+  std::vector<double> energies;
+  energies.reserve(input.batch);
+  for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
+    const int64_t n = std::min<int64_t>(impl_->max_batch, input.batch - start);
+    const torch::Tensor chunk =
+        x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast);
+    const torch::Tensor out = impl_->Forward(chunk);
+    const torch::Tensor w =
+        torch::from_blob(const_cast<double*>(weights.data()) + start, {n},
+                         torch::kFloat64)
+            .to(torch::kFloat32);
+    (out * w).sum().backward();
+    const torch::Tensor values = out.detach().to(torch::kFloat64);
+    energies.insert(energies.end(), values.data_ptr<double>(),
+                    values.data_ptr<double>() + n);
+  }
+  return energies;
+}
+
+void EnergyNetwork::ZeroGradient() {
+  for (torch::Tensor& p : impl_->parameters) {
+    if (p.grad().defined()) p.mutable_grad().zero_();
+  }
+}
+
+std::vector<float> EnergyNetwork::Gradient() const {
+  std::vector<float> gradient;
+  gradient.reserve(num_parameters());
+  for (const torch::Tensor& p : impl_->parameters) {
+    if (!p.grad().defined()) {
+      gradient.insert(gradient.end(), p.numel(), 0.0f);
+      continue;
+    }
+    const torch::Tensor g = p.grad().contiguous();
+    gradient.insert(gradient.end(), g.data_ptr<float>(),
+                    g.data_ptr<float>() + g.numel());
+  }
+  return gradient;
+}
+
+void EnergyNetwork::SgdStep(double learning_rate) {
+  torch::NoGradGuard no_grad;
+  for (torch::Tensor& p : impl_->parameters) {
+    if (p.grad().defined()) p.add_(p.grad(), -learning_rate);
+  }
+}
+
+std::vector<float> EnergyNetwork::Parameters() const {
+  std::vector<float> values;
+  values.reserve(num_parameters());
+  for (const torch::Tensor& p : impl_->parameters) {
+    const torch::Tensor c = p.detach().contiguous();
+    values.insert(values.end(), c.data_ptr<float>(),
+                  c.data_ptr<float>() + c.numel());
+  }
+  return values;
+}
+
+void EnergyNetwork::SetParameters(const std::vector<float>& parameters) {
+  if (static_cast<int64_t>(parameters.size()) != num_parameters()) {
+    throw Error(
+        "EnergyNetwork::SetParameters: " + std::to_string(parameters.size()) +
+        " values for " + std::to_string(num_parameters()) + " parameters");
+  }
+  torch::NoGradGuard no_grad;
+  int64_t offset = 0;
+  for (torch::Tensor& p : impl_->parameters) {
+    const torch::Tensor source =
+        torch::from_blob(const_cast<float*>(parameters.data()) + offset,
+                         p.sizes(), torch::kFloat32);
+    p.copy_(source);
+    offset += p.numel();
+  }
+}
+
+void EnergyNetwork::ScaleOutputLayer(double factor) {
+  torch::NoGradGuard no_grad;
+  impl_->parameters[2 * kNumLayers - 2].mul_(factor);
+  impl_->parameters[2 * kNumLayers - 1].mul_(factor);
+}
+
+void EnergyNetwork::Save(const std::string& path) const {
+  WeightsBlock block;
+  block.header = impl_->header;
+  block.header.architecture = impl_->architecture;
+  block.parameters = Parameters();
+  WriteWeightsFile(path, block);
+}
+
+}  // namespace posesynth

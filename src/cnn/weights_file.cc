@@ -1,0 +1,135 @@
+#include "posesynth/cnn/weights_file.h"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <istream>
+#include <ostream>
+
+#include "posesynth/core/error.h"
+
+namespace posesynth {
+namespace {
+
+constexpr char kMagic[8] = {'P', 'S', 'C', 'N', 'N', 'W', 'T', 'S'};
+constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
+constexpr uint32_t kVersion = 1;
+constexpr uint32_t kMaxConfigBytes = 1u << 20;
+
+template <typename T>
+void Put(std::ostream& out, const T& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+template <typename T>
+T Get(std::istream& in, const std::string& name, const char* what) {
+  T value;
+  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T))) {
+    throw Error(name + ": truncated weights (reading " + what + ")");
+  }
+  return value;
+}
+
+}  // namespace
+
+void WriteWeights(std::ostream& out, const WeightsBlock& block) {
+  const CnnArchitecture& a = block.header.architecture;
+  a.Validate();
+  if (static_cast<int64_t>(block.parameters.size()) != a.NumParameters()) {
+    throw Error("WriteWeights: " + std::to_string(block.parameters.size()) +
+                " values for an architecture of " +
+                std::to_string(a.NumParameters()) + " parameters");
+  }
+  out.write(kMagic, sizeof(kMagic));
+  Put(out, kVersion);
+  for (int32_t v : {a.input_channels, a.input_size_px, a.conv1, a.conv2,
+                    a.conv3, a.conv4, a.fc1, a.fc2}) {
+    Put(out, v);
+  }
+  Put(out, block.header.seed);
+  Put(out, static_cast<uint32_t>(block.header.training_config.size()));
+  out.write(block.header.training_config.data(),
+            block.header.training_config.size());
+  Put(out, static_cast<uint64_t>(block.parameters.size()));
+  out.write(reinterpret_cast<const char*>(block.parameters.data()),
+            block.parameters.size() * sizeof(float));
+  out.write(kEndMark, sizeof(kEndMark));
+}
+
+WeightsBlock ReadWeights(std::istream& in, const std::string& name) {
+  char magic[sizeof(kMagic)];
+  if (!in.read(magic, sizeof(magic)) ||
+      std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) {
+    throw Error(name + ": not a posesynth CNN weights file (bad magic)");
+  }
+  const uint32_t version = Get<uint32_t>(in, name, "version");
+  if (version != kVersion) {
+    throw Error(name + ": weights format version " + std::to_string(version) +
+                ", this build reads version " + std::to_string(kVersion));
+  }
+  WeightsBlock block;
+  CnnArchitecture& a = block.header.architecture;
+  for (int* field : {&a.input_channels, &a.input_size_px, &a.conv1, &a.conv2,
+                     &a.conv3, &a.conv4, &a.fc1, &a.fc2}) {
+    *field = Get<int32_t>(in, name, "architecture");
+  }
+  try {
+    a.Validate();
+  } catch (const Error& error) {
+    throw Error(name + ": " + error.what());
+  }
+  block.header.seed = Get<uint64_t>(in, name, "seed");
+  const uint32_t config_bytes = Get<uint32_t>(in, name, "config length");
+  if (config_bytes > kMaxConfigBytes) {
+    throw Error(name + ": training config of " + std::to_string(config_bytes) +
+                " bytes is implausible");
+  }
+  block.header.training_config.resize(config_bytes);
+  if (!in.read(block.header.training_config.data(), config_bytes)) {
+    throw Error(name + ": truncated weights (reading training config)");
+  }
+  const uint64_t count = Get<uint64_t>(in, name, "parameter count");
+  if (count != static_cast<uint64_t>(a.NumParameters())) {
+    throw Error(name + ": " + std::to_string(count) +
+                " parameters stored, the architecture (" + a.ToString() +
+                ") has " + std::to_string(a.NumParameters()));
+  }
+  block.parameters.resize(count);
+  if (!in.read(reinterpret_cast<char*>(block.parameters.data()),
+               count * sizeof(float))) {
+    throw Error(name + ": truncated weights (reading " + std::to_string(count) +
+                " parameters)");
+  }
+  char end[sizeof(kEndMark)];
+  if (!in.read(end, sizeof(end)) ||
+      std::memcmp(end, kEndMark, sizeof(kEndMark)) != 0) {
+    throw Error(name + ": weights end mark missing (truncated or corrupt)");
+  }
+  return block;
+}
+
+void WriteWeightsFile(const std::string& path, const WeightsBlock& block) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(temporary + ": cannot open for writing");
+    WriteWeights(out, block);
+    out.flush();
+    if (!out) throw Error(temporary + ": write failed");
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    throw Error(path + ": cannot rename " + temporary + " onto it");
+  }
+}
+
+WeightsBlock ReadWeightsFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open weights file");
+  WeightsBlock block = ReadWeights(in, path);
+  if (in.peek() != std::char_traits<char>::eof()) {
+    throw Error(path + ": trailing bytes after the weights");
+  }
+  return block;
+}
+
+}  // namespace posesynth

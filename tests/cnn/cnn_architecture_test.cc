@@ -1,0 +1,37 @@
+#include "posesynth/cnn/cnn_architecture.h"
+
+#include <gtest/gtest.h>
+
+#include "posesynth/core/error.h"
+
+namespace posesynth {
+namespace {
+
+TEST(CnnArchitectureTest, PaperNetworkHas729217Parameters) {
+  const CnnArchitecture paper;  // Krull et al. 2015, Sec. 3.3
+  // C1 (9*6+1)*128, C2 and C3 (9*128+1)*128, C4 (9*128+1)*256,
+  // F1 and F2 (256+1)*256, F3 (256+1)*1.
+  const int64_t expected = (9 * 6 + 1) * 128 + 2 * (9 * 128 + 1) * 128 +
+                           (9 * 128 + 1) * 256 + 2 * (256 + 1) * 256 + 257;
+  EXPECT_EQ(expected, 729217);
+  EXPECT_EQ(paper.NumParameters(), expected);
+}
+
+TEST(CnnArchitectureTest, ForwardFlopOfPaperNetworkIsAbout4Point6G) {
+  // 98^2*54*128 + 96^2*1152*128 + 46^2*1152*128 + 44^2*1152*256 multiply-adds
+  // (plus 131k for the dense layers), times two.
+  EXPECT_NEAR(CnnArchitecture().ForwardFlop() / 1e9, 4.6, 0.1);
+}
+
+TEST(CnnArchitectureTest, RefusesInputsTooSmallAndZeroWidths) {
+  CnnArchitecture a;
+  a.input_size_px = 13;
+  EXPECT_THROW(a.Validate(), Error);
+  a.input_size_px = 14;
+  EXPECT_NO_THROW(a.Validate());
+  a.conv3 = 0;
+  EXPECT_THROW(a.Validate(), Error);
+}
+
+}  // namespace
+}  // namespace posesynth

@@ -1,0 +1,353 @@
+#include "posesynth/cnn/energy_network.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+#include "posesynth/cnn/torch_runtime.h"
+#include "posesynth/core/error.h"
+
+namespace posesynth {
+namespace {
+
+CnnArchitecture TinyArchitecture() {
+  CnnArchitecture a;
+  a.input_channels = 6;
+  a.input_size_px = 16;
+  a.conv1 = 3;
+  a.conv2 = 4;
+  a.conv3 = 3;
+  a.conv4 = 5;
+  a.fc1 = 4;
+  a.fc2 = 3;
+  return a;
+}
+
+CnnInput RandomInput(const CnnArchitecture& a, int batch, Rng& rng) {
+  CnnInput input(batch, a.input_channels, a.input_size_px);
+  for (float& v : input.values) v = static_cast<float>(rng.Uniform(-1, 1));
+  return input;
+}
+
+std::string TempPath(const std::string& name) {
+  return ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
+}
+
+// A plain-loop evaluation of the architecture of Krull et al. 2015, Sec. 3.3,
+// from the documented Parameters() order, for checking the torch one.
+class ReferenceNetwork {
+ public:
+  ReferenceNetwork(const CnnArchitecture& a, const std::vector<float>& p)
+      : a_(a), p_(p) {}
+
+  double Energy(const CnnInput& input, int k) {
+    offset_ = 0;
+    const int s = a_.input_size_px;
+    Map x(a_.input_channels, std::vector<double>(s * s));
+    for (int c = 0; c < a_.input_channels; ++c)
+      for (int i = 0; i < s * s; ++i) x[c][i] = input.Image(k)[c * s * s + i];
+    int side = s;
+    x = Conv(x, side, a_.conv1);
+    x = Conv(x, side, a_.conv2);
+    // 2x2 max-pool, stride 2.
+    const int pooled = side / 2;
+    Map y(x.size(), std::vector<double>(pooled * pooled));
+    for (size_t c = 0; c < x.size(); ++c)
+      for (int r = 0; r < pooled; ++r)
+        for (int q = 0; q < pooled; ++q)
+          y[c][r * pooled + q] =
+              std::max(std::max(x[c][2 * r * side + 2 * q],
+                                x[c][2 * r * side + 2 * q + 1]),
+                       std::max(x[c][(2 * r + 1) * side + 2 * q],
+                                x[c][(2 * r + 1) * side + 2 * q + 1]));
+    side = pooled;
+    y = Conv(y, side, a_.conv3);
+    y = Conv(y, side, a_.conv4);
+    std::vector<double> h;
+    for (const auto& channel : y)
+      h.push_back(*std::max_element(channel.begin(), channel.end()));
+    h = Dense(h, a_.fc1, true);
+    h = Dense(h, a_.fc2, true);
+    return Dense(h, 1, false)[0];
+  }
+
+ private:
+  using Map = std::vector<std::vector<double>>;
+
+  Map Conv(const Map& x, int& side, int out) {
+    const int in = static_cast<int>(x.size());
+    const int n = side - 2;
+    const float* w = p_.data() + offset_;
+    const float* b = w + out * in * 9;
+    offset_ += out * in * 9 + out;
+    Map y(out, std::vector<double>(n * n));
+    for (int o = 0; o < out; ++o)
+      for (int r = 0; r < n; ++r)
+        for (int q = 0; q < n; ++q) {
+          double sum = b[o];
+          for (int c = 0; c < in; ++c)
+            for (int dr = 0; dr < 3; ++dr)
+              for (int dq = 0; dq < 3; ++dq)
+                sum += w[((o * in + c) * 3 + dr) * 3 + dq] *
+                       x[c][(r + dr) * side + q + dq];
+          y[o][r * n + q] = std::tanh(sum);
+        }
+    side = n;
+    return y;
+  }
+
+  std::vector<double> Dense(const std::vector<double>& x, int out, bool act) {
+    const int in = static_cast<int>(x.size());
+    const float* w = p_.data() + offset_;
+    const float* b = w + out * in;
+    offset_ += out * in + out;
+    std::vector<double> y(out);
+    for (int o = 0; o < out; ++o) {
+      double sum = b[o];
+      for (int i = 0; i < in; ++i) sum += w[o * in + i] * x[i];
+      y[o] = act ? std::tanh(sum) : sum;
+    }
+    return y;
+  }
+
+  CnnArchitecture a_;
+  std::vector<float> p_;
+  size_t offset_ = 0;
+};
+
+class EnergyNetworkTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
+};
+
+TEST_F(EnergyNetworkTest, ParameterCountMatchesArchitectureFormula) {
+  Rng rng(1);
+  const CnnArchitecture paper;
+  EXPECT_EQ(EnergyNetwork(paper, rng).num_parameters(), 729217);
+  EXPECT_EQ(EnergyNetwork(TinyArchitecture(), rng).num_parameters(),
+            TinyArchitecture().NumParameters());
+}
+
+TEST_F(EnergyNetworkTest, ForwardMatchesPlainLoopReferenceOfThePaperLayers) {
+  Rng rng(2);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  // Bigger weights so that the tanh and max non-linearities matter.
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= 3.0f;
+  network.SetParameters(p);
+  const CnnInput input = RandomInput(a, 3, rng);
+  const std::vector<double> energies = network.Forward(input);
+  ASSERT_EQ(energies.size(), 3u);
+  ReferenceNetwork reference(a, p);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(energies[k], reference.Energy(input, k), 1e-4) << k;
+  }
+  EXPECT_NE(energies[0], energies[1]);
+}
+
+TEST_F(EnergyNetworkTest, BatchedEqualsSingleEvaluationAndSplitting) {
+  Rng rng(3);
+  CnnArchitecture a = TinyArchitecture();
+  a.input_size_px = 20;
+  EnergyNetwork network(a, rng, /*max_batch=*/2);
+  const CnnInput input = RandomInput(a, 5, rng);
+  const std::vector<double> batched = network.Forward(input);
+  for (int k = 0; k < 5; ++k) {
+    CnnInput single(1, a.input_channels, a.input_size_px);
+    std::copy(input.Image(k), input.Image(k) + input.ImageSize(),
+              single.values.begin());
+    EXPECT_NEAR(network.Forward(single)[0], batched[k],
+                1e-6 * (1 + std::abs(batched[k])));
+  }
+}
+
+TEST_F(EnergyNetworkTest, RefusesInputOfWrongShape) {
+  Rng rng(4);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  EXPECT_THROW(network.Forward(CnnInput(1, 5, a.input_size_px)), Error);
+  EXPECT_THROW(network.Forward(CnnInput(1, 6, a.input_size_px + 1)), Error);
+  CnnInput input(2, 6, a.input_size_px);
+  EXPECT_THROW(network.AccumulateGradient(input, {1.0}), Error);
+  EXPECT_THROW(network.SetParameters(std::vector<float>(3)), Error);
+}
+
+double WeightedEnergy(const EnergyNetwork& network, const CnnInput& input,
+                      const std::vector<double>& weights) {
+  const std::vector<double> e = network.Forward(input);
+  double sum = 0.0;
+  for (size_t k = 0; k < e.size(); ++k) sum += weights[k] * e[k];
+  return sum;
+}
+
+TEST_F(EnergyNetworkTest, GradientOfWeightedBatchEqualsFiniteDifferences) {
+  Rng rng(5);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng, /*max_batch=*/2);
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= 2.0f;
+  network.SetParameters(p);
+  const CnnInput input = RandomInput(a, 3, rng);
+  // The maximum-likelihood weights: +1 for the ground truth, -1/N per sample.
+  const std::vector<double> weights = {1.0, -0.5, -0.5};
+  network.ZeroGradient();
+  network.AccumulateGradient(input, weights);
+  const std::vector<float> gradient = network.Gradient();
+  ASSERT_EQ(static_cast<int64_t>(gradient.size()), a.NumParameters());
+  // Central differences in float32 with h = 1e-3: rounding ~1e-7 |E| / h is
+  // about 1e-4, truncation O(h^2) is smaller, and h is small enough that no
+  // max-pool's arg-max switches (at h = 1e-2 some do, and the difference
+  // quotient then straddles a kink of the max).
+  const double h = 1e-3;
+  int checked = 0;
+  for (size_t i = 0; i < p.size(); i += 7) {
+    std::vector<float> plus = p, minus = p;
+    plus[i] += h;
+    minus[i] -= h;
+    network.SetParameters(plus);
+    const double e_plus = WeightedEnergy(network, input, weights);
+    network.SetParameters(minus);
+    const double e_minus = WeightedEnergy(network, input, weights);
+    const double numeric = (e_plus - e_minus) / (2 * h);
+    EXPECT_NEAR(gradient[i], numeric, 2e-3 + 1e-2 * std::abs(numeric)) << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST_F(EnergyNetworkTest, GradientAccumulatesAndSgdStepDescends) {
+  Rng rng(6);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  const CnnInput input = RandomInput(a, 2, rng);
+  network.AccumulateGradient(input, {1.0, 0.0});
+  const std::vector<float> once = network.Gradient();
+  network.AccumulateGradient(input, {1.0, 0.0});
+  const std::vector<float> twice = network.Gradient();
+  for (size_t i = 0; i < once.size(); ++i) {
+    EXPECT_NEAR(twice[i], 2 * once[i], 1e-6 + 1e-5 * std::abs(once[i]));
+  }
+  network.ZeroGradient();
+  const std::vector<float> zero = network.Gradient();
+  EXPECT_TRUE(
+      std::all_of(zero.begin(), zero.end(), [](float v) { return v == 0.0f; }));
+
+  const std::vector<float> before = network.Parameters();
+  network.AccumulateGradient(input, {1.0, 0.0});
+  const std::vector<float> gradient = network.Gradient();
+  const double rate = 0.05;
+  network.SgdStep(rate);
+  const std::vector<float> after = network.Parameters();
+  for (size_t i = 0; i < before.size(); ++i) {
+    EXPECT_NEAR(after[i], before[i] - rate * gradient[i], 1e-6);
+  }
+  // A small step against the gradient of E lowers E.
+  CnnInput first(1, a.input_channels, a.input_size_px);
+  std::copy(input.Image(0), input.Image(0) + input.ImageSize(),
+            first.values.begin());
+  network.SetParameters(before);
+  const double e_before = network.Forward(first)[0];
+  network.SetParameters(after);
+  EXPECT_LT(network.Forward(first)[0], e_before);
+}
+
+TEST_F(EnergyNetworkTest, ScaleOutputLayerScalesTheEnergy) {
+  Rng rng(7);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  const CnnInput input = RandomInput(a, 2, rng);
+  const std::vector<double> e = network.Forward(input);
+  network.ScaleOutputLayer(1000.0);
+  const std::vector<double> scaled = network.Forward(input);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(scaled[k], 1000.0 * e[k], 1e-3 * (1 + std::abs(e[k])));
+  }
+}
+
+TEST_F(EnergyNetworkTest, SaveLoadRoundTripGivesBitIdenticalOutputs) {
+  Rng rng(8);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  network.SetHeader("--gamma0=10 --lambda=0.5", 1234);
+  const std::string path = TempPath("weights.pscnn");
+  network.Save(path);
+  const EnergyNetwork loaded = EnergyNetwork::Load(path);
+  EXPECT_EQ(loaded.architecture(), a);
+  EXPECT_EQ(loaded.header().training_config, "--gamma0=10 --lambda=0.5");
+  EXPECT_EQ(loaded.header().seed, 1234u);
+  EXPECT_EQ(loaded.Parameters(), network.Parameters());
+  const CnnInput input = RandomInput(a, 4, rng);
+  EXPECT_EQ(loaded.Forward(input), network.Forward(input));
+  std::remove(path.c_str());
+}
+
+std::vector<char> ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+}
+
+void WriteBytes(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), bytes.size());
+}
+
+void ExpectLoadFailsNamingFile(const std::string& path,
+                               const std::string& problem) {
+  try {
+    EnergyNetwork::Load(path);
+    ADD_FAILURE() << "loaded a bad file: " << problem;
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(path), std::string::npos) << message;
+    EXPECT_NE(message.find(problem), std::string::npos) << message;
+  }
+}
+
+TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
+  Rng rng(9);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  const std::string good = TempPath("good.pscnn");
+  const std::string bad = TempPath("bad.pscnn");
+  network.Save(good);
+  const std::vector<char> bytes = ReadBytes(good);
+
+  ExpectLoadFailsNamingFile(TempPath("missing.pscnn"), "cannot open");
+
+  std::vector<char> wrong_magic = bytes;
+  wrong_magic[0] = 'X';
+  WriteBytes(bad, wrong_magic);
+  ExpectLoadFailsNamingFile(bad, "bad magic");
+
+  std::vector<char> wrong_version = bytes;
+  wrong_version[8] = 7;
+  WriteBytes(bad, wrong_version);
+  ExpectLoadFailsNamingFile(bad, "version 7");
+
+  std::vector<char> wrong_width = bytes;
+  wrong_width[12 + 4 * 2] = 0;  // conv1 = 0
+  WriteBytes(bad, wrong_width);
+  ExpectLoadFailsNamingFile(bad, "positive");
+
+  // Truncated inside the header, inside the parameters and before the end.
+  for (size_t keep : {size_t{20}, bytes.size() / 2, bytes.size() - 2}) {
+    WriteBytes(bad, std::vector<char>(bytes.begin(), bytes.begin() + keep));
+    ExpectLoadFailsNamingFile(bad, "truncated");
+  }
+
+  std::vector<char> trailing = bytes;
+  trailing.push_back('!');
+  WriteBytes(bad, trailing);
+  ExpectLoadFailsNamingFile(bad, "trailing");
+  std::remove(good.c_str());
+  std::remove(bad.c_str());
+}
+
+}  // namespace
+}  // namespace posesynth
