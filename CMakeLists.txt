@@ -71,7 +71,8 @@ posesynth_module(io PUBLIC posesynth_core opencv_imgcodecs opencv_imgproc
                          meshoptimizer::meshoptimizer)
 posesynth_module(eval PUBLIC posesynth_io PRIVATE nanoflann::nanoflann
                  nlohmann_json::nlohmann_json)
-posesynth_module(render PUBLIC posesynth_io PRIVATE ${OSMESA_LIBRARIES})
+posesynth_module(render PUBLIC posesynth_io PRIVATE ${OSMESA_LIBRARIES}
+                 meshoptimizer::meshoptimizer)
 posesynth_module(synth PUBLIC posesynth_render posesynth_io
                  PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 posesynth_module(forest PUBLIC posesynth_io PRIVATE posesynth_render OpenMP::OpenMP_CXX)

@@ -4,8 +4,10 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 #include <GL/osmesa.h>
+#include <meshoptimizer.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <mutex>
@@ -458,20 +460,39 @@ int Renderer::AddMesh(const Mesh& mesh) {
                            : std::vector<Eigen::Vector3f>();
   const std::vector<Eigen::Vector3f>& normals =
       mesh.normals.empty() ? computed_normals : mesh.normals;
+  // Triangles reordered for vertex-cache locality and vertices renumbered in
+  // order of first use (meshoptimizer): the same surface, but llvmpipe's
+  // vertex stage then shades each vertex about once. Scan and decimated
+  // orders measured up to several times slower.
+  std::vector<unsigned int> scan_order;
+  scan_order.reserve(3 * mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      scan_order.push_back(static_cast<unsigned int>(t[k]));
+    }
+  }
+  const size_t num_vertices = mesh.vertices_mm.size();
+  std::vector<unsigned int> indices(scan_order.size());
+  meshopt_optimizeVertexCache(indices.data(), scan_order.data(),
+                              scan_order.size(), num_vertices);
+  std::vector<unsigned int> remap(num_vertices);
+  const size_t num_used = meshopt_optimizeVertexFetchRemap(
+      remap.data(), indices.data(), indices.size(), num_vertices);
+  meshopt_remapIndexBuffer(indices.data(), indices.data(), indices.size(),
+                           remap.data());
   // Interleaved position, normal, colour.
-  std::vector<float> vertex_data;
-  vertex_data.reserve(9 * mesh.vertices_mm.size());
-  for (size_t i = 0; i < mesh.vertices_mm.size(); ++i) {
+  constexpr int kFloatsPerVertex = 9;
+  std::vector<float> vertex_data(kFloatsPerVertex * num_used);
+  for (size_t i = 0; i < num_vertices; ++i) {
+    if (remap[i] == ~0u) continue;  // in no triangle
     const Eigen::Vector3f color = mesh.colors.empty()
                                       ? Eigen::Vector3f::Constant(kDefaultGrey)
                                       : mesh.colors[i];
-    for (const Eigen::Vector3f* v : {&mesh.vertices_mm[i], &normals[i], &color})
-      vertex_data.insert(vertex_data.end(), v->data(), v->data() + 3);
-  }
-  std::vector<GLuint> indices;
-  indices.reserve(3 * mesh.triangles.size());
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) indices.push_back(static_cast<GLuint>(t[k]));
+    float* out = vertex_data.data() + kFloatsPerVertex * remap[i];
+    for (const Eigen::Vector3f* v :
+         {&mesh.vertices_mm[i], &normals[i], &color}) {
+      out = std::copy(v->data(), v->data() + 3, out);
+    }
   }
 
   impl_->MakeCurrent();
@@ -484,9 +505,10 @@ int Renderer::AddMesh(const Mesh& mesh) {
                vertex_data.data(), GL_STATIC_DRAW);
   glGenBuffers(1, &gpu.index_buffer);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, gpu.index_buffer);
+  static_assert(sizeof(GLuint) == sizeof(unsigned int));
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(GLuint),
                indices.data(), GL_STATIC_DRAW);
-  const GLsizei stride = 9 * sizeof(float);
+  const GLsizei stride = kFloatsPerVertex * sizeof(float);
   for (GLuint attribute = 0; attribute < 3; ++attribute) {
     glEnableVertexAttribArray(attribute);
     glVertexAttribPointer(
