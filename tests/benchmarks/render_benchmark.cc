@@ -64,8 +64,10 @@ void RunRenders(benchmark::State& state, bool window_only) {
     benchmark::DoNotOptimize(out.depth_mm.data);
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["triangles"] = mesh.num_triangles();
-  state.counters["object_px"] = pixels;
+  state.counters["triangles"] =
+      benchmark::Counter(mesh.num_triangles(), benchmark::Counter::kAvgThreads);
+  state.counters["object_px"] =
+      benchmark::Counter(pixels, benchmark::Counter::kAvgThreads);
 }
 
 void BM_RenderWindow100(benchmark::State& state) { RunRenders(state, true); }
