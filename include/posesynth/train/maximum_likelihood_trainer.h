@@ -1,0 +1,96 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "posesynth/cnn/cnn_input.h"
+#include "posesynth/cnn/energy_network.h"
+#include "posesynth/core/pose.h"
+#include "posesynth/core/rng.h"
+#include "posesynth/train/learning_rate_schedule.h"
+#include "posesynth/train/metropolis_sampler.h"
+#include "posesynth/train/training_checkpoint.h"
+
+namespace posesynth {
+
+// One labelled training image (x_i, H_i) as the trainer sees it: the ground
+// truth pose and how to make the network inputs of poses on that image
+// (CnnEnergy::MakeInput on the image's observation).
+struct TrainingExample {
+  Pose ground_truth;
+  std::function<CnnInput(const std::vector<Pose>&)> make_input;
+};
+
+// A weighted set of poses whose weighted energy sum has the gradient of the
+// per-image loss  L = -ln p(H_gt | x) + ln Z  estimated from samples,
+//   dL/dtheta = dE(H_gt)/dtheta - (1/N) sum_k dE(H_k)/dtheta
+// (Krull et al. 2015, Eq. 4-5, negated for descent): poses[0] = H_gt with
+// weight +1, then each distinct sample with weight -(its count)/N (a
+// rejected proposal repeats the previous state, so equal states are merged
+// and their gradient computed once).
+struct LikelihoodGradientBatch {
+  std::vector<Pose> poses;
+  std::vector<double> weights;
+};
+LikelihoodGradientBatch MakeLikelihoodGradientBatch(
+    const Pose& ground_truth, const std::vector<Pose>& samples);
+
+struct TrainerConfig {
+  MetropolisConfig metropolis;
+  LearningRateSchedule schedule;
+  int num_steps = 100;
+  // Validation after every validation_interval steps (Sec. 4.2: every 5th).
+  int validation_interval = 5;
+  // Written after every step; a run finding it resumes from it. Empty: no
+  // checkpoints.
+  std::string checkpoint_path;
+};
+
+// The maximum-likelihood training of the CNN energy (Krull et al. 2015,
+// Sec. 3.4 and 4.2). Step t:
+//   1. draw a training image i uniformly;
+//   2. start a Metropolis chain at the inference result with the current
+//      weights (ChainInitializer), run 130 steps, keep the last 100;
+//   3. theta <- theta - rate_t (dE(H_gt) - mean_k dE(H_k))
+//      (MakeLikelihoodGradientBatch, LearningRateSchedule);
+// and after every validation_interval steps the percent of correct poses on
+// the validation set (Validator); the weights with the highest percentage
+// are kept as the best. The network passed in is trained in place; the
+// caller sets its initial weights (e.g. ScaleOutputLayer(1000)).
+class MaximumLikelihoodTrainer {
+ public:
+  // The chain's start for training image `example` (the inference with the
+  // current weights, Sec. 3.4 "Initialization").
+  using ChainInitializer = std::function<Pose(int example, Rng& rng)>;
+  // Percent of validation images estimated correctly with the current
+  // weights.
+  using Validator = std::function<double()>;
+
+  // Throws posesynth::Error on an empty example set or a bad config.
+  MaximumLikelihoodTrainer(const TrainerConfig& config, EnergyNetwork& network,
+                           std::vector<TrainingExample> examples,
+                           ChainInitializer initializer, Validator validator);
+
+  // Runs until config.num_steps steps are done or max_steps more were taken
+  // (max_steps < 0: no limit), and returns the state. With a checkpoint
+  // path that exists, first resumes from it (weights, step, rng, best
+  // weights, log); otherwise starts at step 0 from the network's weights
+  // and Rng(seed). on_step is called after each step with its log row.
+  TrainingState Run(
+      uint64_t seed, int max_steps = -1,
+      const std::function<void(const TrainingLogRow&)>& on_step = nullptr);
+
+  // One SGD step on image `example`: chain, gradient, update.
+  TrainingLogRow Step(int step, int example, Rng& rng);
+
+ private:
+  TrainerConfig config_;
+  EnergyNetwork& network_;
+  std::vector<TrainingExample> examples_;
+  ChainInitializer initializer_;
+  Validator validator_;
+  MetropolisSampler sampler_;
+};
+
+}  // namespace posesynth

@@ -1,0 +1,147 @@
+#include "posesynth/train/maximum_likelihood_trainer.h"
+
+#include <chrono>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include "posesynth/core/error.h"
+
+namespace posesynth {
+namespace {
+
+bool SamePose(const Pose& a, const Pose& b) {
+  return a.rotation() == b.rotation() &&
+         a.translation_mm() == b.translation_mm();
+}
+
+bool FileExists(const std::string& path) { return std::ifstream(path).good(); }
+
+std::string EngineState(Rng& rng) {
+  std::ostringstream out;
+  out << rng.engine();
+  return out.str();
+}
+
+}  // namespace
+
+LikelihoodGradientBatch MakeLikelihoodGradientBatch(
+    const Pose& ground_truth, const std::vector<Pose>& samples) {
+  if (samples.empty()) {
+    throw Error("MakeLikelihoodGradientBatch: no samples");
+  }
+  LikelihoodGradientBatch batch;
+  batch.poses.push_back(ground_truth);
+  batch.weights.push_back(1.0);
+  const double share = 1.0 / static_cast<double>(samples.size());
+  for (size_t k = 0; k < samples.size(); ++k) {
+    if (k > 0 && SamePose(samples[k], samples[k - 1])) {
+      batch.weights.back() -= share;
+      continue;
+    }
+    batch.poses.push_back(samples[k]);
+    batch.weights.push_back(-share);
+  }
+  return batch;
+}
+
+MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
+    const TrainerConfig& config, EnergyNetwork& network,
+    std::vector<TrainingExample> examples, ChainInitializer initializer,
+    Validator validator)
+    : config_(config),
+      network_(network),
+      examples_(std::move(examples)),
+      initializer_(std::move(initializer)),
+      validator_(std::move(validator)),
+      sampler_(config.metropolis) {
+  config.schedule.Validate();
+  if (examples_.empty()) throw Error("MaximumLikelihoodTrainer: no examples");
+  if (config.num_steps < 0 || config.validation_interval <= 0) {
+    throw Error(
+        "MaximumLikelihoodTrainer: need num_steps >= 0 and "
+        "validation_interval > 0");
+  }
+}
+
+TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
+  const TrainingExample& training = examples_.at(example);
+  const Pose start = initializer_(example, rng);
+  const MetropolisChain chain = sampler_.Run(
+      [&](const Pose& pose) {
+        return network_.Forward(training.make_input({pose}))[0];
+      },
+      start, rng);
+  const LikelihoodGradientBatch batch =
+      MakeLikelihoodGradientBatch(training.ground_truth, chain.samples);
+  network_.ZeroGradient();
+  const std::vector<double> energies = network_.AccumulateGradient(
+      training.make_input(batch.poses), batch.weights);
+  TrainingLogRow row;
+  row.step = step;
+  row.learning_rate = config_.schedule.Rate(step);
+  network_.SgdStep(row.learning_rate);
+  row.energy_ground_truth = energies[0];
+  row.mean_sample_energy =
+      std::accumulate(chain.energies.begin(), chain.energies.end(), 0.0) /
+      chain.energies.size();
+  row.acceptance_rate = chain.acceptance_rate();
+  return row;
+}
+
+TrainingState MaximumLikelihoodTrainer::Run(
+    uint64_t seed, int max_steps,
+    const std::function<void(const TrainingLogRow&)>& on_step) {
+  Rng rng(seed);
+  TrainingState state;
+  if (!config_.checkpoint_path.empty() && FileExists(config_.checkpoint_path)) {
+    state = ReadCheckpoint(config_.checkpoint_path);
+    if (state.header.architecture != network_.architecture()) {
+      throw Error(config_.checkpoint_path + ": checkpoint of architecture " +
+                  state.header.architecture.ToString() + ", the network is " +
+                  network_.architecture().ToString());
+    }
+    network_.SetParameters(state.parameters);
+    std::istringstream engine(state.rng_state);
+    engine >> rng.engine();
+    if (!engine) {
+      throw Error(config_.checkpoint_path + ": unreadable rng state");
+    }
+  } else {
+    state.header = network_.header();
+    state.header.architecture = network_.architecture();
+    state.parameters = network_.Parameters();
+    state.best_parameters = state.parameters;
+  }
+  int taken = 0;
+  while (state.step < config_.num_steps &&
+         (max_steps < 0 || taken < max_steps)) {
+    const auto start = std::chrono::steady_clock::now();
+    const int example =
+        rng.UniformInt(0, static_cast<int>(examples_.size()) - 1);
+    TrainingLogRow row = Step(state.step, example, rng);
+    ++state.step;
+    state.parameters = network_.Parameters();
+    if (state.step % config_.validation_interval == 0) {
+      row.validation_accuracy = validator_();
+      if (row.validation_accuracy > state.best_accuracy) {
+        state.best_accuracy = row.validation_accuracy;
+        state.best_step = state.step;
+        state.best_parameters = state.parameters;
+      }
+    }
+    row.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    state.log.push_back(row);
+    state.rng_state = EngineState(rng);
+    if (!config_.checkpoint_path.empty()) {
+      WriteCheckpoint(config_.checkpoint_path, state);
+    }
+    if (on_step) on_step(row);
+    ++taken;
+  }
+  return state;
+}
+
+}  // namespace posesynth

@@ -1,0 +1,122 @@
+#include "posesynth/train/training_checkpoint.h"
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+#include "posesynth/core/error.h"
+
+namespace posesynth {
+namespace {
+
+constexpr char kMagic[8] = {'P', 'S', 'T', 'R', 'A', 'I', 'N', 'C'};
+constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
+constexpr uint32_t kVersion = 1;
+constexpr uint32_t kMaxRows = 1u << 24;
+constexpr uint32_t kMaxRngStateBytes = 1u << 16;
+
+template <typename T>
+void Put(std::ostream& out, const T& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+template <typename T>
+T Get(std::istream& in, const std::string& path, const char* what) {
+  T value;
+  if (!in.read(reinterpret_cast<char*>(&value), sizeof(T))) {
+    throw Error(path + ": truncated checkpoint (reading " + what + ")");
+  }
+  return value;
+}
+
+}  // namespace
+
+void WriteCheckpoint(const std::string& path, const TrainingState& state) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(temporary + ": cannot open for writing");
+    out.write(kMagic, sizeof(kMagic));
+    Put(out, kVersion);
+    Put(out, static_cast<int32_t>(state.step));
+    Put(out, state.best_accuracy);
+    Put(out, static_cast<int32_t>(state.best_step));
+    Put(out, static_cast<uint32_t>(state.rng_state.size()));
+    out.write(state.rng_state.data(), state.rng_state.size());
+    Put(out, static_cast<uint32_t>(state.log.size()));
+    for (const TrainingLogRow& row : state.log) {
+      Put(out, static_cast<int32_t>(row.step));
+      for (double v : {row.energy_ground_truth, row.mean_sample_energy,
+                       row.acceptance_rate, row.learning_rate,
+                       row.validation_accuracy, row.seconds}) {
+        Put(out, v);
+      }
+    }
+    WriteWeights(out, {state.header, state.parameters});
+    WriteWeights(out, {state.header, state.best_parameters});
+    out.write(kEndMark, sizeof(kEndMark));
+    out.flush();
+    if (!out) throw Error(temporary + ": write failed");
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    throw Error(path + ": cannot rename " + temporary + " onto it");
+  }
+}
+
+TrainingState ReadCheckpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open checkpoint");
+  char magic[sizeof(kMagic)];
+  if (!in.read(magic, sizeof(magic)) ||
+      std::memcmp(magic, kMagic, sizeof(kMagic)) != 0) {
+    throw Error(path + ": not a posesynth training checkpoint (bad magic)");
+  }
+  const uint32_t version = Get<uint32_t>(in, path, "version");
+  if (version != kVersion) {
+    throw Error(path + ": checkpoint version " + std::to_string(version) +
+                ", this build reads version " + std::to_string(kVersion));
+  }
+  TrainingState state;
+  state.step = Get<int32_t>(in, path, "step");
+  state.best_accuracy = Get<double>(in, path, "best accuracy");
+  state.best_step = Get<int32_t>(in, path, "best step");
+  const uint32_t rng_bytes = Get<uint32_t>(in, path, "rng state length");
+  if (rng_bytes > kMaxRngStateBytes) {
+    throw Error(path + ": implausible rng state length");
+  }
+  state.rng_state.resize(rng_bytes);
+  if (!in.read(state.rng_state.data(), rng_bytes)) {
+    throw Error(path + ": truncated checkpoint (reading rng state)");
+  }
+  const uint32_t rows = Get<uint32_t>(in, path, "log length");
+  if (rows > kMaxRows || state.step < 0 ||
+      rows != static_cast<uint32_t>(state.step)) {
+    throw Error(path + ": log of " + std::to_string(rows) +
+                " rows for a checkpoint at step " + std::to_string(state.step));
+  }
+  state.log.resize(rows);
+  for (TrainingLogRow& row : state.log) {
+    row.step = Get<int32_t>(in, path, "log");
+    for (double* v : {&row.energy_ground_truth, &row.mean_sample_energy,
+                      &row.acceptance_rate, &row.learning_rate,
+                      &row.validation_accuracy, &row.seconds}) {
+      *v = Get<double>(in, path, "log");
+    }
+  }
+  WeightsBlock current = ReadWeights(in, path);
+  WeightsBlock best = ReadWeights(in, path);
+  if (best.header.architecture != current.header.architecture) {
+    throw Error(path + ": best and current weights differ in architecture");
+  }
+  state.header = current.header;
+  state.parameters = std::move(current.parameters);
+  state.best_parameters = std::move(best.parameters);
+  char end[sizeof(kEndMark)];
+  if (!in.read(end, sizeof(end)) ||
+      std::memcmp(end, kEndMark, sizeof(kEndMark)) != 0) {
+    throw Error(path + ": checkpoint end mark missing (truncated or corrupt)");
+  }
+  return state;
+}
+
+}  // namespace posesynth

@@ -1,0 +1,313 @@
+#include "posesynth/train/maximum_likelihood_trainer.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "posesynth/cnn/torch_runtime.h"
+#include "posesynth/core/error.h"
+#include "posesynth/core/se3.h"
+
+namespace posesynth {
+namespace {
+
+constexpr int kSize = 16;
+
+CnnArchitecture TinyArchitecture() {
+  CnnArchitecture a;
+  a.input_size_px = kSize;
+  a.conv1 = 4;
+  a.conv2 = 4;
+  a.conv3 = 4;
+  a.conv4 = 6;
+  a.fc1 = 6;
+  a.fc2 = 6;
+  return a;
+}
+
+// A tiny generated pose problem in the form the CNN energy has: channel 0
+// an "observed" blob at the image centre, channel 1 the "rendered" blob
+// moved by the pose's x/y offset from the ground truth (2 mm per pixel),
+// channel 2 its depth offset / 10 mm, channel 3 the rotation angle to the
+// ground truth in rad, channels 4-5 a fixed per-image pattern.
+TrainingExample ToyExample(const Pose& truth, uint64_t seed) {
+  std::vector<float> pattern(2 * kSize * kSize);
+  Rng rng(seed);
+  for (float& v : pattern) v = static_cast<float>(rng.Uniform(-1, 1));
+  TrainingExample example;
+  example.ground_truth = truth;
+  example.make_input = [truth, pattern](const std::vector<Pose>& poses) {
+    CnnInput input(static_cast<int>(poses.size()), 6, kSize);
+    for (int k = 0; k < input.batch; ++k) {
+      const Eigen::Vector3d d =
+          poses[k].translation_mm() - truth.translation_mm();
+      const double angle =
+          RotationAngleBetween(poses[k].rotation(), truth.rotation());
+      for (int r = 0; r < kSize; ++r) {
+        for (int c = 0; c < kSize; ++c) {
+          const double c0 = kSize / 2.0;
+          const double dx = c - c0, dy = r - c0;
+          const double rx = c - c0 - d.x() / 2, ry = r - c0 - d.y() / 2;
+          input.at(k, 0, r, c) = std::exp(-(dx * dx + dy * dy) / 8.0);
+          input.at(k, 1, r, c) = std::exp(-(rx * rx + ry * ry) / 8.0);
+          input.at(k, 2, r, c) = static_cast<float>(d.z() / 10.0);
+          input.at(k, 3, r, c) = static_cast<float>(angle);
+          input.at(k, 4, r, c) = pattern[r * kSize + c];
+          input.at(k, 5, r, c) = pattern[kSize * kSize + r * kSize + c];
+        }
+      }
+    }
+    return input;
+  };
+  return example;
+}
+
+Pose Perturbed(const Pose& pose, double rotation_rad, double translation_mm,
+               Rng& rng) {
+  Eigen::Vector3d e, t;
+  for (int i = 0; i < 3; ++i) e[i] = rng.Gaussian(0, rotation_rad);
+  for (int i = 0; i < 3; ++i) t[i] = rng.Gaussian(0, translation_mm);
+  return Pose(SO3Exp(e) * pose.rotation(), pose.translation_mm() + t);
+}
+
+std::vector<TrainingExample> ToyExamples(int count, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<TrainingExample> examples;
+  for (int i = 0; i < count; ++i) {
+    const Pose truth(
+        SO3Exp(Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian())),
+        Eigen::Vector3d(0, 0, 600 + 50 * i));
+    examples.push_back(ToyExample(truth, seed + i));
+  }
+  return examples;
+}
+
+// mean over images and fixed perturbed poses of E(perturbed) - E(H_gt).
+double Margin(const EnergyNetwork& network,
+              const std::vector<TrainingExample>& examples) {
+  Rng rng(99);
+  double sum = 0.0;
+  int count = 0;
+  for (const TrainingExample& example : examples) {
+    std::vector<Pose> poses = {example.ground_truth};
+    for (int k = 0; k < 10; ++k) {
+      poses.push_back(Perturbed(example.ground_truth, 0.3, 8.0, rng));
+    }
+    const std::vector<double> e = network.Forward(example.make_input(poses));
+    for (int k = 1; k < 11; ++k) sum += e[k] - e[0];
+    count += 10;
+  }
+  return sum / count;
+}
+
+// Percent of images whose ground truth has lower energy than each of 5
+// fixed perturbed poses (what the inference would need).
+double Accuracy(const EnergyNetwork& network,
+                const std::vector<TrainingExample>& examples) {
+  Rng rng(7);
+  int correct = 0;
+  for (const TrainingExample& example : examples) {
+    std::vector<Pose> poses = {example.ground_truth};
+    for (int k = 0; k < 5; ++k) {
+      poses.push_back(Perturbed(example.ground_truth, 0.3, 8.0, rng));
+    }
+    const std::vector<double> e = network.Forward(example.make_input(poses));
+    bool best = true;
+    for (int k = 1; k < 6; ++k) best = best && e[0] < e[k];
+    correct += best;
+  }
+  return 100.0 * correct / examples.size();
+}
+
+TrainerConfig ToyConfig(const std::string& checkpoint, int num_steps) {
+  TrainerConfig config;
+  config.metropolis.sigmas = {0.08, 3.0};
+  config.metropolis.num_steps = 40;
+  config.metropolis.burn_in = 10;
+  config.schedule.scale = 2e-2;
+  config.num_steps = num_steps;
+  config.validation_interval = 2;
+  config.checkpoint_path = checkpoint;
+  return config;
+}
+
+class MaximumLikelihoodTrainerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
+
+  std::string TempPath(const std::string& name) {
+    const std::string path =
+        ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
+    std::remove(path.c_str());
+    return path;
+  }
+};
+
+TEST_F(MaximumLikelihoodTrainerTest, BatchWeightsMergeRepeatedSamples) {
+  const Pose truth;
+  const Pose a(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 0, 0));
+  const Pose b(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2, 0, 0));
+  const LikelihoodGradientBatch batch =
+      MakeLikelihoodGradientBatch(truth, {a, a, a, b});
+  ASSERT_EQ(batch.poses.size(), 3u);
+  EXPECT_EQ(batch.weights, (std::vector<double>{1.0, -0.75, -0.25}));
+  EXPECT_EQ(batch.poses[2].translation_mm(), b.translation_mm());
+  EXPECT_THROW(MakeLikelihoodGradientBatch(truth, {}), Error);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, GradientEqualsFiniteDifferenceOfLoss) {
+  // L(theta) = E(H_gt) - (1/N) sum_k E(H_k) over a fixed sample set with
+  // repeats (as a Metropolis chain has), by central differences.
+  Rng rng(1);
+  EnergyNetwork network(TinyArchitecture(), rng);
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= 2.0f;
+  network.SetParameters(p);
+  const TrainingExample example = ToyExamples(1, 3)[0];
+  std::vector<Pose> samples;
+  for (int k = 0; k < 6; ++k) {
+    const Pose s = Perturbed(example.ground_truth, 0.2, 6.0, rng);
+    for (int repeat = 0; repeat <= k % 3; ++repeat) samples.push_back(s);
+  }
+  const LikelihoodGradientBatch batch =
+      MakeLikelihoodGradientBatch(example.ground_truth, samples);
+  network.ZeroGradient();
+  network.AccumulateGradient(example.make_input(batch.poses), batch.weights);
+  const std::vector<float> gradient = network.Gradient();
+
+  std::vector<Pose> all = {example.ground_truth};
+  all.insert(all.end(), samples.begin(), samples.end());
+  const CnnInput input = example.make_input(all);
+  auto loss = [&](const std::vector<float>& parameters) {
+    network.SetParameters(parameters);
+    const std::vector<double> e = network.Forward(input);
+    double mean = 0.0;
+    for (size_t k = 1; k < e.size(); ++k) mean += e[k] / samples.size();
+    return e[0] - mean;
+  };
+  const double h = 1e-3;  // see EnergyNetworkTest for the float32 budget
+  for (size_t i = 0; i < p.size(); i += 29) {
+    std::vector<float> plus = p, minus = p;
+    plus[i] += h;
+    minus[i] -= h;
+    const double numeric = (loss(plus) - loss(minus)) / (2 * h);
+    EXPECT_NEAR(gradient[i], numeric, 2e-3 + 1e-2 * std::abs(numeric)) << i;
+  }
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, OneStepLowersGroundTruthEnergyVsSamples) {
+  Rng rng(2);
+  EnergyNetwork network(TinyArchitecture(), rng);
+  const TrainingExample example = ToyExamples(1, 5)[0];
+  std::vector<Pose> samples;
+  for (int k = 0; k < 20; ++k) {
+    samples.push_back(Perturbed(example.ground_truth, 0.2, 6.0, rng));
+  }
+  std::vector<Pose> all = {example.ground_truth};
+  all.insert(all.end(), samples.begin(), samples.end());
+  const CnnInput input = example.make_input(all);
+  auto margin = [&]() {
+    const std::vector<double> e = network.Forward(input);
+    double mean = 0.0;
+    for (size_t k = 1; k < e.size(); ++k) mean += e[k] / samples.size();
+    return mean - e[0];
+  };
+  const double before = margin();
+  const LikelihoodGradientBatch batch =
+      MakeLikelihoodGradientBatch(example.ground_truth, samples);
+  network.ZeroGradient();
+  network.AccumulateGradient(example.make_input(batch.poses), batch.weights);
+  network.SgdStep(1e-2);
+  EXPECT_GT(margin(), before);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, TrainingStepsSeparateTruthFromSamples) {
+  Rng rng(3);
+  EnergyNetwork network(TinyArchitecture(), rng);
+  network.ScaleOutputLayer(100.0);  // as the paper's x1000, Sec. 4.2
+  const std::vector<TrainingExample> examples = ToyExamples(4, 11);
+  const double before = Margin(network, examples);
+  MaximumLikelihoodTrainer trainer(
+      ToyConfig("", 12), network, examples,
+      [&](int i, Rng& r) {
+        return Perturbed(examples[i].ground_truth, 0.05, 2.0, r);
+      },
+      [&]() { return Accuracy(network, examples); });
+  const TrainingState state = trainer.Run(42);
+  EXPECT_EQ(state.step, 12);
+  ASSERT_EQ(state.log.size(), 12u);
+  const double after = Margin(network, examples);
+  // From ~0.03 to over 1: the truth becomes e times more probable than the
+  // average perturbed pose, under the learned posterior.
+  EXPECT_GT(after, before + 1.0);
+  // The chains ran and moved; the rate follows the schedule.
+  for (const TrainingLogRow& row : state.log) {
+    EXPECT_GT(row.acceptance_rate, 0.0);
+    EXPECT_DOUBLE_EQ(row.learning_rate,
+                     ToyConfig("", 12).schedule.Rate(row.step));
+  }
+  // Validation after every 2nd step; the best weights are the ones of the
+  // highest accuracy.
+  double best = -1.0;
+  for (const TrainingLogRow& row : state.log) {
+    EXPECT_EQ(row.validation_accuracy >= 0.0, (row.step + 1) % 2 == 0);
+    best = std::max(best, row.validation_accuracy);
+  }
+  EXPECT_EQ(state.best_accuracy, best);
+  EXPECT_EQ(state.log[state.best_step - 1].validation_accuracy, best);
+  EXPECT_EQ(state.parameters, network.Parameters());
+  network.SetParameters(state.best_parameters);
+  EXPECT_EQ(Accuracy(network, examples), best);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, ResumedRunEqualsUninterruptedRun) {
+  const std::vector<TrainingExample> examples = ToyExamples(3, 21);
+  auto run = [&](const std::string& checkpoint, int first_steps) {
+    Rng init(4);
+    EnergyNetwork network(TinyArchitecture(), init);
+    network.ScaleOutputLayer(10.0);
+    auto make_trainer = [&]() {
+      return MaximumLikelihoodTrainer(
+          ToyConfig(checkpoint, 6), network, examples,
+          [&](int i, Rng& r) {
+            return Perturbed(examples[i].ground_truth, 0.05, 2.0, r);
+          },
+          [&]() { return Accuracy(network, examples); });
+    };
+    if (first_steps > 0) {
+      const TrainingState partial = make_trainer().Run(42, first_steps);
+      EXPECT_EQ(partial.step, first_steps);
+      // A new process: fresh random weights, everything from the file.
+      Rng other(123);
+      network = EnergyNetwork(TinyArchitecture(), other);
+    }
+    return make_trainer().Run(42);
+  };
+  const TrainingState whole = run(TempPath("whole.ckpt"), 0);
+  const std::string path = TempPath("resumed.ckpt");
+  const TrainingState resumed = run(path, 3);
+  EXPECT_EQ(resumed.step, 6);
+  EXPECT_EQ(resumed.parameters, whole.parameters);
+  EXPECT_EQ(resumed.best_parameters, whole.best_parameters);
+  EXPECT_EQ(resumed.best_step, whole.best_step);
+  EXPECT_EQ(resumed.rng_state, whole.rng_state);
+  ASSERT_EQ(resumed.log.size(), whole.log.size());
+  for (size_t i = 0; i < whole.log.size(); ++i) {
+    EXPECT_EQ(resumed.log[i].energy_ground_truth,
+              whole.log[i].energy_ground_truth);
+    EXPECT_EQ(resumed.log[i].acceptance_rate, whole.log[i].acceptance_rate);
+    EXPECT_EQ(resumed.log[i].validation_accuracy,
+              whole.log[i].validation_accuracy);
+  }
+  // The checkpoint on disk is the final state, and no temporary is left.
+  const TrainingState on_disk = ReadCheckpoint(path);
+  EXPECT_EQ(on_disk.step, 6);
+  EXPECT_EQ(on_disk.parameters, whole.parameters);
+  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+}
+
+}  // namespace
+}  // namespace posesynth
