@@ -54,7 +54,8 @@ struct GeneratorConfig {
   std::string models_root;   // holds the target objects, e.g. data/lmo
   std::vector<int> obj_ids;  // targets; empty: all of models_info.json
   // Roots whose every model is a distractor (never annotated), e.g.
-  // data/lm_extra; targets not chosen in a scene serve as distractors too.
+  // data/lm_extra. Target objects are never distractors: where they appear
+  // they are annotated.
   std::vector<std::string> distractor_roots;
   int num_primitives = 12;          // random boxes and cylinders (distractors)
   int num_background_textures = 8;  // textured planes (tables, walls)
@@ -94,9 +95,9 @@ struct GenerationSummary {
 // models_info.json, camera.json, and the split <output_root>/<split>/
 // <scene_id:06d>/ with rgb/, depth/ (uint16, config.depth_scale), mask/,
 // mask_visib/, scene_gt.json, scene_camera.json, scene_gt_info.json.
-// Image k of scene s draws from rng.Fork(s * 100000 + k) (after the
-// scene's own stream), so the files depend only on the configuration and
-// the seed, not on the number of threads. Throws posesynth::Error naming
+// Scene s draws its layout from rng.Fork(s * 100000) and its image k from
+// rng.Fork(s * 100000 + 1 + k), so the files depend only on the configuration
+// and the seed, not on the number of threads. Throws posesynth::Error naming
 // the file or setting at fault.
 GenerationSummary GenerateTrainSplit(const GeneratorConfig& config,
                                      const std::string& output_root,
