@@ -1,0 +1,78 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "posesynth/cnn/cnn_input.h"
+#include "posesynth/cnn/energy_network.h"
+#include "posesynth/energy/energy.h"
+#include "posesynth/energy/object_renderer.h"
+
+namespace posesynth {
+
+struct CnnEnergyConfig {
+  std::string weights_path;   // for MakeEnergy("cnn", ...)
+  int max_triangles = 10000;  // the rendered mesh is decimated to this
+};
+
+// The learned energy of Krull et al. 2015, Sec. 3.3, E(H, x) = f(x, r(H);
+// theta): the model is rendered at H in the window of ObjectWindow (the
+// rule shared with BrachmannEnergy), sampled on an S x S grid with S the
+// network's input size (100 in the paper: larger windows are downsampled,
+// and smaller ones upsampled by the same nearest-neighbour sampling so that
+// all poses of a batch share one input size), and six channels are fed to
+// the EnergyNetwork. At window pixel p, sampling image pixel q
+// (WindowSamplePixel), with t_z the z of H's translation:
+//   0 observed depth   D(q) - t_z in mm;   0 where q has no depth or lies
+//                      outside the image
+//   1 rendered depth   D_H(p) - t_z in mm; 0 where nothing is rendered
+//   2 rendered mask    +1 where the object is rendered, -1 elsewhere
+//   3 depth mask       +1 where D(q) > 0 (finite), -1 elsewhere and outside
+//   4 probability      2 p(c | q) - 1 (the combined probability; -1 outside)
+//   5 coordinates      |y_H(p) - y_t*(q)| / diameter with t* the tree of the
+//                      highest p_t(c | q) among trees holding a coordinate
+//                      at q; 1 (one diameter: no agreement) where p is
+//                      rendered but no tree holds one or q is outside; 0
+//                      where nothing is rendered
+// A pose with an empty window (behind the camera) gets all channels of an
+// empty rendering: only the observation channels carry information.
+class CnnEnergy : public Energy {
+ public:
+  // The network is shared (Forward is const; training updates it between
+  // evaluations). Throws posesynth::Error unless it takes six channels.
+  CnnEnergy(std::shared_ptr<EnergyNetwork> network,
+            const CnnEnergyConfig& config);
+
+  double Evaluate(const Observation& observation, const Pose& pose) override;
+  // All poses in batched forward passes.
+  std::vector<double> EvaluateBatch(const Observation& observation,
+                                    const std::vector<Pose>& poses) override;
+
+  // The network inputs of the poses (one render each), for evaluation and
+  // for the trainer's backward pass. Throws posesynth::Error when the
+  // observation's images do not match its camera.
+  CnnInput MakeInput(const Observation& observation,
+                     const std::vector<Pose>& poses);
+
+  // The window of pose H, sampled at the network's input size.
+  RenderWindow Window(const Observation& observation, const Pose& pose) const;
+
+  EnergyNetwork& network() { return *network_; }
+  const std::shared_ptr<EnergyNetwork>& shared_network() const {
+    return network_;
+  }
+
+  static constexpr int kNumChannels = 6;
+
+ private:
+  void FillInput(const Observation& observation, const Pose& pose,
+                 float* image);
+
+  std::shared_ptr<EnergyNetwork> network_;
+  CnnEnergyConfig config_;
+  int size_px_;
+  ObjectRenderer renderer_;
+};
+
+}  // namespace posesynth

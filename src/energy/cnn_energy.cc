@@ -1,0 +1,172 @@
+#include "posesynth/energy/cnn_energy.h"
+
+#include <cmath>
+#include <limits>
+
+#include "posesynth/core/error.h"
+#include "posesynth/energy/window.h"
+
+namespace posesynth {
+namespace {
+
+const std::shared_ptr<EnergyNetwork>& Checked(
+    const std::shared_ptr<EnergyNetwork>& network) {
+  if (!network) throw Error("CnnEnergy: no network");
+  if (network->architecture().input_channels != CnnEnergy::kNumChannels) {
+    throw Error("CnnEnergy: the network takes " +
+                std::to_string(network->architecture().input_channels) +
+                " channels, the energy makes 6");
+  }
+  return network;
+}
+
+bool HasDepth(float depth_mm) {
+  return depth_mm > 0 && std::isfinite(depth_mm);
+}
+
+}  // namespace
+
+CnnEnergy::CnnEnergy(std::shared_ptr<EnergyNetwork> network,
+                     const CnnEnergyConfig& config)
+    : network_(Checked(network)),
+      config_(config),
+      size_px_(network_->architecture().input_size_px),
+      renderer_(size_px_, config.max_triangles) {}
+
+RenderWindow CnnEnergy::Window(const Observation& observation,
+                               const Pose& pose) const {
+  RenderWindow window = ObjectWindow(
+      *observation.camera, pose, observation.model->info.diameter_mm, size_px_);
+  if (window.output_width > 0) {
+    window.output_width = size_px_;
+    window.output_height = size_px_;
+  }
+  return window;
+}
+
+void CnnEnergy::FillInput(const Observation& observation, const Pose& pose,
+                          float* image) {
+  const int s = size_px_;
+  const size_t plane = static_cast<size_t>(s) * s;
+  float* observed_depth = image;
+  float* rendered_depth = image + plane;
+  float* rendered_mask = image + 2 * plane;
+  float* depth_mask = image + 3 * plane;
+  float* probability = image + 4 * plane;
+  float* coordinates = image + 5 * plane;
+
+  const Camera& camera = *observation.camera;
+  const cv::Mat& depth = *observation.depth_mm;
+  const ObjectPrediction& prediction = *observation.prediction;
+  const int num_trees = prediction.num_trees();
+  const bool per_tree_probability =
+      static_cast<int>(prediction.tree_probability.size()) == num_trees;
+  const double t_z = pose.translation_mm().z();
+  const double diameter_mm = observation.model->info.diameter_mm;
+
+  const RenderWindow window = Window(observation, pose);
+  RenderOutput render;
+  if (window.output_width > 0) {
+    render = renderer_.Render(camera, *observation.model, pose, window);
+    ++cost_.renders;
+  }
+  for (int row = 0; row < s; ++row) {
+    for (int col = 0; col < s; ++col) {
+      const size_t i = static_cast<size_t>(row) * s + col;
+      bool rendered = false;
+      float z_h = 0.0f;
+      cv::Vec3f y_h;
+      if (!render.label.empty() && render.label.at<uint16_t>(row, col) != 0) {
+        rendered = true;
+        z_h = render.depth_mm.at<float>(row, col);
+        y_h = render.object_coordinates_mm.at<cv::Vec3f>(row, col);
+      }
+      bool inside = false;
+      cv::Point q;
+      if (window.output_width > 0) {
+        q = WindowSamplePixel(window, col, row);
+        inside = q.x >= 0 && q.y >= 0 && q.x < camera.width() &&
+                 q.y < camera.height();
+      }
+      const float d = inside ? depth.at<float>(q) : 0.0f;
+      observed_depth[i] = HasDepth(d) ? static_cast<float>(d - t_z) : 0.0f;
+      depth_mask[i] = HasDepth(d) ? 1.0f : -1.0f;
+      rendered_depth[i] = rendered ? static_cast<float>(z_h - t_z) : 0.0f;
+      rendered_mask[i] = rendered ? 1.0f : -1.0f;
+      probability[i] =
+          inside ? 2.0f * prediction.probability.at<float>(q) - 1.0f : -1.0f;
+      if (!rendered) {
+        coordinates[i] = 0.0f;
+        continue;
+      }
+      coordinates[i] = 1.0f;
+      float best_probability = -std::numeric_limits<float>::infinity();
+      for (int tree = 0; inside && tree < num_trees; ++tree) {
+        const cv::Vec3f y =
+            prediction.tree_coordinates_mm[tree].at<cv::Vec3f>(q);
+        if (!std::isfinite(y[0]) || !std::isfinite(y[1]) ||
+            !std::isfinite(y[2])) {
+          continue;
+        }
+        const float p_t = per_tree_probability
+                              ? prediction.tree_probability[tree].at<float>(q)
+                              : prediction.probability.at<float>(q);
+        if (p_t > best_probability) {
+          best_probability = p_t;
+          coordinates[i] = static_cast<float>(cv::norm(y - y_h) / diameter_mm);
+        }
+      }
+    }
+  }
+}
+
+CnnInput CnnEnergy::MakeInput(const Observation& observation,
+                              const std::vector<Pose>& poses) {
+  if (!observation.camera || !observation.depth_mm || !observation.prediction ||
+      !observation.model) {
+    throw Error("CnnEnergy: incomplete observation");
+  }
+  const cv::Size size(observation.camera->width(),
+                      observation.camera->height());
+  const ObjectPrediction& prediction = *observation.prediction;
+  bool consistent = observation.depth_mm->size() == size &&
+                    observation.depth_mm->type() == CV_32FC1 &&
+                    prediction.probability.size() == size &&
+                    prediction.probability.type() == CV_32FC1;
+  for (const cv::Mat& coordinates : prediction.tree_coordinates_mm) {
+    consistent = consistent && coordinates.size() == size &&
+                 coordinates.type() == CV_32FC3;
+  }
+  for (const cv::Mat& probability : prediction.tree_probability) {
+    consistent = consistent && probability.size() == size &&
+                 probability.type() == CV_32FC1;
+  }
+  if (!consistent) {
+    throw Error("CnnEnergy: depth or prediction of object " +
+                std::to_string(prediction.obj_id) +
+                " does not match the camera's image size or types");
+  }
+  if (!(observation.model->info.diameter_mm > 0.0)) {
+    throw Error("CnnEnergy: model of object " +
+                std::to_string(observation.model->obj_id) +
+                " has no positive diameter");
+  }
+  CnnInput input(static_cast<int>(poses.size()), kNumChannels, size_px_);
+  for (size_t k = 0; k < poses.size(); ++k) {
+    FillInput(observation, poses[k], input.Image(static_cast<int>(k)));
+  }
+  return input;
+}
+
+double CnnEnergy::Evaluate(const Observation& observation, const Pose& pose) {
+  return EvaluateBatch(observation, {pose})[0];
+}
+
+std::vector<double> CnnEnergy::EvaluateBatch(const Observation& observation,
+                                             const std::vector<Pose>& poses) {
+  if (poses.empty()) return {};
+  cost_.evaluations += static_cast<int64_t>(poses.size());
+  return network_->Forward(MakeInput(observation, poses));
+}
+
+}  // namespace posesynth

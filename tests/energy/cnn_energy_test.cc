@@ -1,0 +1,191 @@
+#include "posesynth/energy/cnn_energy.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "posesynth/cnn/torch_runtime.h"
+#include "posesynth/core/error.h"
+#include "posesynth/energy/window.h"
+
+namespace posesynth {
+namespace {
+
+constexpr double kHalfSideMm = 30.0;
+constexpr int kInputPx = 40;
+
+// A 60 mm cube centred at the object origin.
+ObjectModel Cube() {
+  ObjectModel model;
+  model.obj_id = 1;
+  const double h = kHalfSideMm;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3f v((i & 1) ? h : -h, (i & 2) ? h : -h,
+                            (i & 4) ? h : -h);
+    model.mesh.vertices_mm.push_back(v);
+    model.mesh.normals.push_back(v.normalized());
+    model.mesh.colors.push_back(Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+  }
+  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                           {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  for (const auto& f : faces) {
+    model.mesh.triangles.emplace_back(f[0], f[1], f[2]);
+    model.mesh.triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  model.info.diameter_mm = 2.0 * std::sqrt(3.0) * h;
+  return model;
+}
+
+CnnArchitecture TinyArchitecture() {
+  CnnArchitecture a;
+  a.input_size_px = kInputPx;
+  a.conv1 = a.conv2 = a.conv3 = 3;
+  a.conv4 = a.fc1 = a.fc2 = 4;
+  return a;
+}
+
+// A hand-made frame: a wall at 650 mm with no depth left of column 70; the
+// combined probability 0.25; tree 0 (p = 0.3) predicts (5, 0, 0) mm
+// everywhere, tree 1 (p = 0.6) predicts (0, 0, 0) mm except from column 85
+// on, where it holds no coordinate.
+class CnnEnergyTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
+
+  CnnEnergyTest()
+      : camera_(200, 200, 80, 60, 160, 120),
+        model_(Cube()),
+        depth_(120, 160, CV_32FC1, cv::Scalar(650.0f)) {
+    depth_.colRange(0, 70).setTo(0.0f);
+    prediction_.obj_id = 1;
+    prediction_.probability = cv::Mat(120, 160, CV_32FC1, cv::Scalar(0.25f));
+    prediction_.tree_probability = {
+        cv::Mat(120, 160, CV_32FC1, cv::Scalar(0.3f)),
+        cv::Mat(120, 160, CV_32FC1, cv::Scalar(0.6f))};
+    prediction_.tree_coordinates_mm = {
+        cv::Mat(120, 160, CV_32FC3, cv::Scalar(5.0f, 0.0f, 0.0f)),
+        cv::Mat(120, 160, CV_32FC3, cv::Scalar(0.0f, 0.0f, 0.0f))};
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    prediction_.tree_coordinates_mm[1].colRange(85, 160).setTo(
+        cv::Scalar(nan, nan, nan));
+    observation_ = {&camera_, &depth_, &prediction_, &model_};
+    Rng rng(1);
+    network_ = std::make_shared<EnergyNetwork>(TinyArchitecture(), rng);
+  }
+
+  Camera camera_;
+  ObjectModel model_;
+  cv::Mat depth_;
+  ObjectPrediction prediction_;
+  Observation observation_;
+  std::shared_ptr<EnergyNetwork> network_;
+};
+
+TEST_F(CnnEnergyTest, SixChannelsHaveThePaperValues) {
+  CnnEnergy energy(network_, CnnEnergyConfig());
+  const Pose pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 600));
+  const CnnInput input = energy.MakeInput(observation_, {pose});
+  ASSERT_EQ(input.channels, 6);
+  ASSERT_EQ(input.size_px, kInputPx);
+  // The window is 200 * 103.9 / 600 = 34.6 px wide at the centre (80, 60),
+  // sampled on 40 x 40; the cube's front face (z = 570 mm) covers the
+  // middle +-10.5 px of the image, i.e. window pixels 8..31.
+  const RenderWindow window = energy.Window(observation_, pose);
+  EXPECT_EQ(window.output_width, kInputPx);
+  EXPECT_NEAR(window.width, 200 * model_.info.diameter_mm / 600, 1e-9);
+  const double d = model_.info.diameter_mm;
+  auto channel = [&](int c, int row, int col) {
+    return input.at(0, c, row, col);
+  };
+  // Centre: observed wall 650 - 600, rendered front face 570 - 600, both
+  // masks +1, probability 2 * 0.25 - 1; tree 1 is most probable and its
+  // coordinate (0, 0, 0) lies |(x, y, -30)| from the rendered point.
+  const int mid = kInputPx / 2;
+  EXPECT_FLOAT_EQ(channel(0, mid, mid), 50.0f);
+  EXPECT_NEAR(channel(1, mid, mid), -30.0f, 0.05f);
+  EXPECT_EQ(channel(2, mid, mid), 1.0f);
+  EXPECT_EQ(channel(3, mid, mid), 1.0f);
+  EXPECT_FLOAT_EQ(channel(4, mid, mid), -0.5f);
+  EXPECT_GE(channel(5, mid, mid), 30.0f / d - 1e-3);
+  EXPECT_LE(channel(5, mid, mid), std::sqrt(30.0 * 30 + 2 * 1.5 * 1.5) / d);
+  // Window corner: background, no rendering (depth 0, mask -1, distance 0);
+  // the image pixel (63, 43) lies in the hole of the depth.
+  EXPECT_EQ(channel(1, 0, 0), 0.0f);
+  EXPECT_EQ(channel(2, 0, 0), -1.0f);
+  EXPECT_EQ(channel(5, 0, 0), 0.0f);
+  EXPECT_EQ(channel(0, 0, 0), 0.0f);
+  EXPECT_EQ(channel(3, 0, 0), -1.0f);
+  EXPECT_EQ(channel(3, 0, kInputPx - 1), 1.0f);
+  EXPECT_FLOAT_EQ(channel(0, 0, kInputPx - 1), 50.0f);
+  // Right part of the face (image column >= 85): tree 1 holds no
+  // coordinate there, so tree 0's (5, 0, 0) is used.
+  for (int col = 0; col < kInputPx; ++col) {
+    if (channel(2, mid, col) < 0) continue;
+    const cv::Point q = WindowSamplePixel(window, col, mid);
+    const double x_mm = (q.x - 80.0) * 570.0 / 200.0;  // on the face
+    const double to_origin = std::abs(channel(5, mid, col) * d);
+    if (q.x >= 85) {
+      EXPECT_LT(std::abs(to_origin - std::hypot(x_mm - 5.0, 30.0)), 2.0) << col;
+    } else {
+      EXPECT_LT(std::abs(to_origin - std::hypot(x_mm, 30.0)), 2.0) << col;
+    }
+  }
+}
+
+TEST_F(CnnEnergyTest, PixelsOutsideTheImageAreUnobservedAndDisagree) {
+  CnnEnergy energy(network_, CnnEnergyConfig());
+  // Centre projected at column 5: the left of the window is outside.
+  const Pose pose(Eigen::Matrix3d::Identity(),
+                  Eigen::Vector3d((5.0 - 80.0) * 600 / 200, 0, 600));
+  const CnnInput input = energy.MakeInput(observation_, {pose});
+  const int mid = kInputPx / 2;
+  int rendered_outside = 0;
+  for (int col = 0; col < kInputPx; ++col) {
+    const cv::Point q =
+        WindowSamplePixel(energy.Window(observation_, pose), col, mid);
+    if (q.x >= 0) continue;
+    EXPECT_EQ(input.at(0, 4, mid, col), -1.0f);
+    EXPECT_EQ(input.at(0, 3, mid, col), -1.0f);
+    EXPECT_EQ(input.at(0, 0, mid, col), 0.0f);
+    if (input.at(0, 2, mid, col) > 0) {
+      EXPECT_EQ(input.at(0, 5, mid, col), 1.0f);
+      ++rendered_outside;
+    }
+  }
+  EXPECT_GT(rendered_outside, 0);
+}
+
+TEST_F(CnnEnergyTest, BatchedEqualsSingleEvaluation) {
+  CnnEnergy energy(network_, CnnEnergyConfig());
+  std::vector<Pose> poses;
+  for (int k = 0; k < 5; ++k) {
+    poses.emplace_back(Eigen::Matrix3d::Identity(),
+                       Eigen::Vector3d(4.0 * k, -3.0 * k, 580 + 10 * k));
+  }
+  const std::vector<double> batched = energy.EvaluateBatch(observation_, poses);
+  ASSERT_EQ(batched.size(), poses.size());
+  for (size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_NEAR(energy.Evaluate(observation_, poses[k]), batched[k],
+                1e-5 * (1 + std::abs(batched[k])));
+  }
+  EXPECT_NE(batched[0], batched[4]);
+  EXPECT_EQ(energy.cost().evaluations, 10);
+}
+
+TEST_F(CnnEnergyTest, RefusesMismatchedObservationAndNetwork) {
+  CnnEnergy energy(network_, CnnEnergyConfig());
+  cv::Mat small(60, 80, CV_32FC1, cv::Scalar(0.0f));
+  Observation bad = observation_;
+  bad.depth_mm = &small;
+  EXPECT_THROW(energy.MakeInput(bad, {Pose()}), Error);
+  CnnArchitecture five = TinyArchitecture();
+  five.input_channels = 5;
+  Rng rng(2);
+  EXPECT_THROW(
+      CnnEnergy(std::make_shared<EnergyNetwork>(five, rng), CnnEnergyConfig()),
+      Error);
+}
+
+}  // namespace
+}  // namespace posesynth
