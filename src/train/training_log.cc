@@ -1,0 +1,105 @@
+#include "posesynth/train/training_log.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "posesynth/core/error.h"
+
+namespace posesynth {
+namespace {
+
+constexpr int kWidth = 900;
+constexpr int kPanelHeight = 300;
+constexpr int kMargin = 60;
+
+// Draws series (x = step) into one panel with its value range and labels.
+void DrawPanel(cv::Mat& image, int top, const std::string& title,
+               const std::vector<std::vector<cv::Point2d>>& series,
+               const std::vector<cv::Scalar>& colors,
+               const std::vector<std::string>& names, int num_steps) {
+  double low = INFINITY, high = -INFINITY;
+  for (const auto& points : series)
+    for (const cv::Point2d& p : points) {
+      low = std::min(low, p.y);
+      high = std::max(high, p.y);
+    }
+  if (!std::isfinite(low)) low = 0.0, high = 1.0;
+  if (high - low < 1e-9) high = low + 1.0;
+  const cv::Rect area(kMargin, top + 30, kWidth - 2 * kMargin,
+                      kPanelHeight - 60);
+  cv::rectangle(image, area, cv::Scalar(0, 0, 0));
+  cv::putText(image, title, {kMargin, top + 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(0, 0, 0));
+  char label[64];
+  std::snprintf(label, sizeof(label), "%.4g", high);
+  cv::putText(image, label, {2, area.y + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
+              cv::Scalar(0, 0, 0));
+  std::snprintf(label, sizeof(label), "%.4g", low);
+  cv::putText(image, label, {2, area.y + area.height}, cv::FONT_HERSHEY_SIMPLEX,
+              0.35, cv::Scalar(0, 0, 0));
+  std::snprintf(label, sizeof(label), "step %d", num_steps);
+  cv::putText(image, label,
+              {area.x + area.width - 60, area.y + area.height + 15},
+              cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(0, 0, 0));
+  auto to_pixel = [&](const cv::Point2d& p) {
+    return cv::Point(
+        area.x + static_cast<int>(p.x / std::max(1, num_steps) * area.width),
+        area.y + static_cast<int>((high - p.y) / (high - low) * area.height));
+  };
+  for (size_t s = 0; s < series.size(); ++s) {
+    for (size_t i = 1; i < series[s].size(); ++i) {
+      cv::line(image, to_pixel(series[s][i - 1]), to_pixel(series[s][i]),
+               colors[s], 1, cv::LINE_AA);
+    }
+    for (const cv::Point2d& p : series[s]) {
+      cv::circle(image, to_pixel(p), 2, colors[s], cv::FILLED);
+    }
+    cv::putText(image, names[s],
+                {kWidth / 2 + 160 * static_cast<int>(s) - 100, top + 20},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, colors[s]);
+  }
+}
+
+}  // namespace
+
+void WriteTrainingLogCsv(const std::string& path,
+                         const std::vector<TrainingLogRow>& log) {
+  std::ofstream out(path);
+  if (!out) throw Error(path + ": cannot open for writing");
+  out << "step,energy_ground_truth,mean_sample_energy,acceptance_rate,"
+         "learning_rate,validation_accuracy_percent,seconds\n";
+  for (const TrainingLogRow& row : log) {
+    out << row.step << ',' << row.energy_ground_truth << ','
+        << row.mean_sample_energy << ',' << row.acceptance_rate << ','
+        << row.learning_rate << ',';
+    if (row.validation_accuracy >= 0.0) out << row.validation_accuracy;
+    out << ',' << row.seconds << '\n';
+  }
+  if (!out) throw Error(path + ": write failed");
+}
+
+void WriteTrainingLogPlot(const std::string& path,
+                          const std::vector<TrainingLogRow>& log) {
+  cv::Mat image(2 * kPanelHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<cv::Point2d> truth, samples, accuracy;
+  for (const TrainingLogRow& row : log) {
+    truth.emplace_back(row.step + 1, row.energy_ground_truth);
+    samples.emplace_back(row.step + 1, row.mean_sample_energy);
+    if (row.validation_accuracy >= 0.0) {
+      accuracy.emplace_back(row.step + 1, row.validation_accuracy);
+    }
+  }
+  const int num_steps = log.empty() ? 1 : log.back().step + 1;
+  DrawPanel(image, 0, "energy", {truth, samples},
+            {cv::Scalar(0, 128, 0), cv::Scalar(0, 0, 200)},
+            {"E(H_gt)", "mean E(samples)"}, num_steps);
+  DrawPanel(image, kPanelHeight, "validation: percent correct", {accuracy},
+            {cv::Scalar(200, 0, 0)}, {"accuracy %"}, num_steps);
+  if (!cv::imwrite(path, image)) throw Error(path + ": cannot write PNG");
+}
+
+}  // namespace posesynth
