@@ -1,0 +1,243 @@
+// posesynth_train_forest: trains the object-coordinate forest of Brachmann
+// et al. 2014 on the train split of a BOP dataset, saves it, prints and
+// writes training statistics and the accuracy on a held-out split (JSON),
+// and with --forest_visualize writes probability and object-coordinate PNGs
+// (Krull et al. 2015, Fig. 2b).
+//
+//   posesynth_train_forest --flagfile=configs/small.flags \
+//       --forest_dataset=/tmp/lmo_synth --forest_output=/tmp/forest.bin \
+//       --forest_visualize=/tmp/forest_png
+// With --forest_input=<file> it skips training and evaluates/visualises
+// that forest.
+
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "posesynth/core/error.h"
+#include "posesynth/forest/forest.h"
+#include "posesynth/forest/forest_evaluation.h"
+#include "posesynth/forest/forest_training_data.h"
+#include "posesynth/io/bop_dataset.h"
+#include "posesynth/io/image_io.h"
+
+DEFINE_string(forest_dataset, "", "BOP dataset root (required)");
+DEFINE_string(forest_obj_ids, "",
+              "comma-separated object ids; empty: all of models_info.json");
+DEFINE_string(forest_train_split, "train", "split to train on");
+DEFINE_string(forest_eval_split, "test",
+              "held-out split to evaluate on; empty: none");
+DEFINE_int32(forest_num_trees, 3, "trees");
+DEFINE_int32(forest_max_depth, 64, "maximum tree depth");
+DEFINE_int32(forest_min_samples_per_node, 50,
+             "a split keeps at least this many pixels in each child");
+DEFINE_int32(forest_features_per_node, 1000, "random features tried per node");
+DEFINE_int32(forest_thresholds_per_feature, 10, "thresholds tried per feature");
+DEFINE_double(forest_max_offset_pxm, 20.0, "feature offsets, pixel * metre");
+DEFINE_int32(forest_cells_per_axis, 5, "split objective grid cells per axis");
+DEFINE_double(forest_mean_shift_bandwidth_mm, 25.0, "leaf mean-shift kernel");
+DEFINE_int32(forest_object_pixels_per_image, 1000,
+             "training pixels per visible object instance and image");
+DEFINE_int32(forest_background_pixels_per_image, 1000,
+             "background training pixels per image");
+DEFINE_int32(forest_max_train_images, 0, "train images used (0: all)");
+DEFINE_int32(forest_max_eval_images, 0, "evaluation images (0: all)");
+DEFINE_int32(forest_max_render_triangles, 20000,
+             "decimate meshes for ground-truth rendering (0: full meshes)");
+DEFINE_uint64(forest_seed, 1, "training seed");
+DEFINE_int32(forest_num_threads, 0,
+             "threads (0: all cores); no effect on the forest");
+DEFINE_string(forest_output, "", "where to save the trained forest");
+DEFINE_string(forest_input, "", "a saved forest: skip training");
+DEFINE_string(forest_stats_json, "",
+              "training statistics and accuracy as JSON; empty: "
+              "<forest_output>.json");
+DEFINE_string(forest_visualize, "",
+              "directory for probability and coordinate PNGs; empty: none");
+DEFINE_int32(forest_visualize_images, 3, "evaluation images to visualise");
+
+namespace posesynth {
+namespace {
+
+std::vector<int> ParseIds(const std::string& text) {
+  std::vector<int> ids;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (item.empty()) continue;
+    try {
+      size_t used = 0;
+      ids.push_back(std::stoi(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw Error("--forest_obj_ids: '" + item + "' is not an object id");
+    }
+  }
+  return ids;
+}
+
+ForestParameters ParametersFromFlags() {
+  ForestParameters p;
+  p.num_trees = FLAGS_forest_num_trees;
+  p.max_depth = FLAGS_forest_max_depth;
+  p.min_samples_per_node = FLAGS_forest_min_samples_per_node;
+  p.features_per_node = FLAGS_forest_features_per_node;
+  p.thresholds_per_feature = FLAGS_forest_thresholds_per_feature;
+  p.max_offset_pxm = FLAGS_forest_max_offset_pxm;
+  p.cells_per_axis = FLAGS_forest_cells_per_axis;
+  p.mean_shift_bandwidth_mm = FLAGS_forest_mean_shift_bandwidth_mm;
+  p.Validate();
+  return p;
+}
+
+void Visualize(const Forest& forest, const BopDataset& dataset) {
+  const std::vector<std::pair<int, int>> frames = SplitImages(
+      dataset, FLAGS_forest_eval_split, FLAGS_forest_visualize_images);
+  for (const auto& [scene_id, im_id] : frames) {
+    const Frame frame =
+        dataset.LoadFrame(FLAGS_forest_eval_split, scene_id, im_id);
+    const ForestPrediction prediction =
+        forest.Predict(frame.rgb, frame.depth_mm, FLAGS_forest_num_threads);
+    char stem[64];
+    std::snprintf(stem, sizeof(stem), "/%06d_%06d", scene_id, im_id);
+    const std::string base = FLAGS_forest_visualize + stem;
+    WriteColorImage(base + "_rgb.png", frame.rgb);
+    for (size_t k = 0; k < forest.objects().size(); ++k) {
+      const ObjectPrediction& object = prediction.objects[k];
+      const std::string prefix = base + "_obj" + std::to_string(object.obj_id);
+      WriteMaskImage(prefix + "_probability.png",
+                     ProbabilityImage(object.probability));
+      for (int t = 0; t < object.num_trees(); ++t) {
+        // Coordinates where the object is likely (p > 0.5), as in Fig. 2b.
+        cv::Mat coordinates =
+            CoordinateImage(object.tree_coordinates_mm[t], forest.objects()[k]);
+        coordinates.setTo(cv::Scalar(0, 0, 0), object.probability <= 0.5f);
+        WriteColorImage(
+            prefix + "_tree" + std::to_string(t) + "_coordinates.png",
+            coordinates);
+      }
+    }
+    std::cout << "wrote " << base << "_*.png\n";
+  }
+}
+
+int Run() {
+  if (FLAGS_forest_dataset.empty()) throw Error("--forest_dataset is required");
+  if (FLAGS_forest_input.empty() && FLAGS_forest_output.empty()) {
+    throw Error("--forest_output is required when training");
+  }
+  std::cout << "configuration:\n"
+            << gflags::CommandlineFlagsIntoString() << std::flush;
+  const BopDataset dataset(FLAGS_forest_dataset);
+  nlohmann::json stats;
+  Forest forest;
+  if (!FLAGS_forest_input.empty()) {
+    forest = Forest::Load(FLAGS_forest_input);
+    std::cout << "loaded " << FLAGS_forest_input << " (seed " << forest.seed()
+              << ", " << forest.parameters().ToString() << ")\n";
+  } else {
+    const ForestParameters parameters = ParametersFromFlags();
+    TrainingDataOptions options;
+    options.split = FLAGS_forest_train_split;
+    options.obj_ids = ParseIds(FLAGS_forest_obj_ids);
+    options.object_pixels_per_image = FLAGS_forest_object_pixels_per_image;
+    options.background_pixels_per_image =
+        FLAGS_forest_background_pixels_per_image;
+    options.max_images = FLAGS_forest_max_train_images;
+    options.max_render_triangles = FLAGS_forest_max_render_triangles;
+    options.num_threads = FLAGS_forest_num_threads;
+    std::cout << "seed " << FLAGS_forest_seed << ", " << parameters.ToString()
+              << "\n";
+    const Rng rng(FLAGS_forest_seed);
+    const TrainingSet training_set =
+        BuildTrainingSet(dataset, options, rng.Fork(0));
+    forest = Forest::Train(training_set, parameters, FLAGS_forest_seed,
+                           FLAGS_forest_num_threads, true);
+    forest.Save(FLAGS_forest_output);
+    const ForestTrainingStatistics& s = forest.training_statistics();
+    std::printf("\ntrained on %lld pixels of %d images in %.1f s\n",
+                static_cast<long long>(s.num_pixels), s.num_images, s.seconds);
+    std::printf("%-6s %8s %8s %10s %10s\n", "tree", "nodes", "leaves",
+                "max depth", "mean depth");
+    nlohmann::json trees = nlohmann::json::array();
+    for (size_t t = 0; t < s.trees.size(); ++t) {
+      const TreeStatistics& tree = s.trees[t];
+      std::printf("%-6zu %8d %8d %10d %10.2f\n", t, tree.num_nodes,
+                  tree.num_leaves, tree.max_leaf_depth, tree.mean_leaf_depth);
+      trees.push_back({{"nodes", tree.num_nodes},
+                       {"leaves", tree.num_leaves},
+                       {"max_leaf_depth", tree.max_leaf_depth},
+                       {"mean_leaf_depth", tree.mean_leaf_depth}});
+    }
+    stats["training"] = {{"pixels", s.num_pixels},
+                         {"images", s.num_images},
+                         {"class_counts", s.class_counts},
+                         {"seconds", s.seconds},
+                         {"trees", trees}};
+    std::cout << "saved " << FLAGS_forest_output << "\n";
+  }
+  stats["seed"] = forest.seed();
+  stats["parameters"] = forest.parameters().ToString();
+
+  if (!FLAGS_forest_eval_split.empty()) {
+    const std::vector<ObjectForestAccuracy> accuracies = EvaluateForest(
+        forest, dataset, FLAGS_forest_eval_split, FLAGS_forest_max_eval_images,
+        FLAGS_forest_max_render_triangles, FLAGS_forest_num_threads, true);
+    std::printf("\naccuracy on %s\n%-7s %7s %10s %7s %11s %12s %11s\n",
+                FLAGS_forest_eval_split.c_str(), "obj_id", "images",
+                "visible px", "IoU", "trivial IoU", "median (mm)",
+                "within 2cm");
+    nlohmann::json rows = nlohmann::json::array();
+    for (const ObjectForestAccuracy& a : accuracies) {
+      std::printf("%-7d %7d %10lld %7.3f %11.3f %12.1f %11.3f\n", a.obj_id,
+                  a.num_images, static_cast<long long>(a.visible_pixels), a.iou,
+                  a.trivial_iou, a.median_error_mm, a.within_20mm);
+      rows.push_back({{"obj_id", a.obj_id},
+                      {"images", a.num_images},
+                      {"visible_pixels", a.visible_pixels},
+                      {"iou", a.iou},
+                      {"trivial_iou", a.trivial_iou},
+                      {"median_error_mm", a.median_error_mm},
+                      {"within_20mm", a.within_20mm}});
+    }
+    stats["evaluation"] = {{"split", FLAGS_forest_eval_split},
+                           {"objects", rows}};
+  }
+  if (!FLAGS_forest_visualize.empty() && !FLAGS_forest_eval_split.empty()) {
+    Visualize(forest, dataset);
+  }
+  const std::string json_path =
+      !FLAGS_forest_stats_json.empty()
+          ? FLAGS_forest_stats_json
+          : (!FLAGS_forest_output.empty() ? FLAGS_forest_output + ".json"
+                                          : std::string());
+  if (!json_path.empty()) {
+    std::ofstream file(json_path);
+    if (!file) throw Error(json_path + ": cannot write the statistics");
+    file << stats.dump(2) << "\n";
+    std::cout << "wrote " << json_path << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace posesynth
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage(
+      "trains the object-coordinate forest of Brachmann et al. 2014 on a BOP "
+      "train split and evaluates it on a held-out split");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  try {
+    return posesynth::Run();
+  } catch (const posesynth::Error& error) {
+    std::cerr << "posesynth_train_forest: " << error.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,51 @@
+#pragma once
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "posesynth/forest/forest.h"
+#include "posesynth/io/bop_dataset.h"
+
+namespace posesynth {
+
+// How well a forest's prediction matches the ground truth of one object
+// over the images of a split.
+struct ObjectForestAccuracy {
+  int obj_id = 0;
+  int num_images = 0;
+  int64_t visible_pixels = 0;  // in mask_visib, with depth
+  // Segmentation: prediction p > 0.5 against mask_visib (all instances),
+  // over pixels with depth, summed over the images.
+  double iou = 0.0;
+  // The IoU of the trivial predictor "every pixel with depth is the object".
+  double trivial_iou = 0.0;
+  // Coordinates of the best tree (highest p_t for the object) on visible
+  // pixels against the rendered ground truth; a pixel without a mode counts
+  // as an infinite error.
+  double median_error_mm = 0.0;
+  double within_20mm = 0.0;  // share of visible pixels within 2 cm
+  // The median error of the trivial predictor "the centre of the box".
+  double trivial_median_error_mm = 0.0;
+};
+
+// Predicts every image of the split (at most max_images, spread evenly,
+// 0: all) and compares with scene_gt / mask_visib, the ground-truth
+// coordinates rendered with meshes decimated to max_render_triangles (0: full
+// meshes). One entry per object of the forest (objects that never appear have
+// num_images 0). Throws posesynth::Error naming the file at fault.
+std::vector<ObjectForestAccuracy> EvaluateForest(
+    const Forest& forest, const BopDataset& dataset, const std::string& split,
+    int max_images, int max_render_triangles, int num_threads,
+    bool show_progress);
+
+// Visualisations as in Krull et al. 2015, Fig. 2b: the probability as a grey
+// image (CV_8UC1, 255 = 1), and object coordinates mapped to the RGB cube
+// (CV_8UC3 BGR; x, y, z of the object's box to R, G, B in [0, 255]; black
+// where there is no coordinate).
+cv::Mat ProbabilityImage(const cv::Mat& probability);
+cv::Mat CoordinateImage(const cv::Mat& coordinates_mm,
+                        const ForestObject& object);
+
+}  // namespace posesynth

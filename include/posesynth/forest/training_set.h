@@ -1,0 +1,50 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "posesynth/forest/pixel_feature.h"
+
+namespace posesynth {
+
+// An object the forest learns: its id and the axis-aligned box of its model
+// in its own frame (mm), over which the split objective's grid is laid.
+struct ForestObject {
+  int obj_id = 0;
+  Eigen::Vector3f box_min_mm = Eigen::Vector3f::Zero();
+  Eigen::Vector3f box_size_mm = Eigen::Vector3f::Ones();
+};
+
+// One training pixel: where it is, and its label (Brachmann et al. 2014,
+// Sec. 3.1): background (object = -1) or object `object` (an index into
+// TrainingSet::objects) with its object coordinate in mm.
+struct TrainingPixel {
+  int32_t image = 0;
+  int16_t x = 0;
+  int16_t y = 0;
+  int16_t object = -1;
+  float coordinates_mm[3] = {0.0f, 0.0f, 0.0f};
+};
+
+// The pixels a forest is trained on, with the images their features read.
+// Every pixel must have depth (the features divide by it).
+struct TrainingSet {
+  std::vector<ForestObject> objects;
+  std::vector<FeatureImage> images;
+  std::vector<TrainingPixel> pixels;
+
+  // Throws posesynth::Error when a pixel lies outside its image, has no
+  // depth, or names an unknown image or object.
+  void Validate() const;
+  // Pixels per class: [0] background, [1 + k] object k.
+  std::vector<int64_t> ClassCounts() const;
+};
+
+// The joint label of the split objective (Brachmann et al. 2014, Sec. 3.1):
+// 0 for background, otherwise 1 + k * cells^3 + cell, where cell indexes the
+// cells_per_axis^3 grid over object k's box that holds the coordinate.
+int JointLabel(const TrainingPixel& pixel,
+               const std::vector<ForestObject>& objects, int cells_per_axis);
+
+}  // namespace posesynth

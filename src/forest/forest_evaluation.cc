@@ -1,0 +1,189 @@
+#include "posesynth/forest/forest_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "posesynth/core/error.h"
+#include "posesynth/core/progress_bar.h"
+#include "posesynth/forest/forest_training_data.h"
+#include "posesynth/io/image_io.h"
+#include "posesynth/render/renderer.h"
+
+namespace posesynth {
+namespace {
+
+struct Tally {
+  int num_images = 0;
+  int64_t intersection = 0, united = 0, truth = 0, with_depth = 0;
+  std::vector<float> errors_mm;
+  std::vector<float> centre_errors_mm;
+};
+
+}  // namespace
+
+std::vector<ObjectForestAccuracy> EvaluateForest(
+    const Forest& forest, const BopDataset& dataset, const std::string& split,
+    int max_images, int max_render_triangles, int num_threads,
+    bool show_progress) {
+  const std::vector<std::pair<int, int>> frames =
+      SplitImages(dataset, split, max_images);
+  if (frames.empty()) throw Error(dataset.root() + "/" + split + ": no images");
+  std::map<int, int> index;
+  for (size_t k = 0; k < forest.objects().size(); ++k) {
+    index[forest.objects()[k].obj_id] = static_cast<int>(k);
+  }
+  std::vector<Tally> tallies(forest.objects().size());
+  std::unique_ptr<Renderer> renderer;
+  std::map<int, int> mesh_ids;
+  std::unique_ptr<ProgressBar> progress;
+  if (show_progress) {
+    progress =
+        std::make_unique<ProgressBar>(static_cast<int64_t>(frames.size()),
+                                      "evaluating forest on " + split, "img");
+  }
+  for (const auto& [scene_id, im_id] : frames) {
+    const Frame frame = dataset.LoadFrame(split, scene_id, im_id);
+    if (frame.rgb.empty() || frame.depth_mm.empty()) {
+      throw Error(dataset.ScenePath(split, scene_id) + ": image " +
+                  std::to_string(im_id) + " lacks rgb or depth");
+    }
+    const int width = frame.rgb.cols, height = frame.rgb.rows;
+    if (!renderer) renderer = std::make_unique<Renderer>(width, height);
+    std::vector<RenderObject> objects;
+    for (size_t i = 0; i < frame.gt.size(); ++i) {
+      const int obj_id = frame.gt[i].obj_id;
+      if (!mesh_ids.count(obj_id)) {
+        Mesh mesh = dataset.LoadModel(obj_id).mesh;
+        mesh_ids[obj_id] = renderer->AddMesh(
+            max_render_triangles > 0 ? Decimate(mesh, max_render_triangles)
+                                     : mesh);
+      }
+      RenderObject object;
+      object.mesh_id = mesh_ids[obj_id];
+      object.pose = frame.gt[i].pose;
+      object.label = static_cast<uint16_t>(i + 1);
+      objects.push_back(object);
+    }
+    const RenderOutput render = renderer->Render(frame.camera, objects);
+    const ForestPrediction prediction =
+        forest.Predict(frame.rgb, frame.depth_mm, num_threads);
+    const FeatureImage image(frame.rgb, frame.depth_mm);
+
+    for (size_t k = 0; k < forest.objects().size(); ++k) {
+      const int obj_id = forest.objects()[k].obj_id;
+      cv::Mat truth = cv::Mat::zeros(height, width, CV_8UC1);
+      cv::Mat visible_instance = cv::Mat::zeros(height, width, CV_16UC1);
+      bool present = false;
+      for (size_t i = 0; i < frame.gt.size(); ++i) {
+        if (frame.gt[i].obj_id != obj_id) continue;
+        present = true;
+        char name[64];
+        std::snprintf(name, sizeof(name), "/mask_visib/%06d_%06d.png", im_id,
+                      static_cast<int>(i));
+        const cv::Mat mask =
+            ReadMaskImage(dataset.ScenePath(split, scene_id) + name);
+        truth |= mask;
+        visible_instance.setTo(static_cast<uint16_t>(i + 1), mask);
+      }
+      Tally& tally = tallies[k];
+      tally.num_images += present;
+      const ObjectPrediction& object = prediction.ForObject(obj_id);
+      for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+          if (!image.HasDepth(x, y)) continue;
+          const bool is_object = truth.at<uint8_t>(y, x) != 0;
+          const bool predicted = object.probability.at<float>(y, x) > 0.5f;
+          ++tally.with_depth;
+          tally.truth += is_object;
+          tally.intersection += is_object && predicted;
+          tally.united += is_object || predicted;
+          const uint16_t instance = visible_instance.at<uint16_t>(y, x);
+          if (!is_object || render.label.at<uint16_t>(y, x) != instance) {
+            continue;
+          }
+          int best = 0;
+          for (int t = 1; t < object.num_trees(); ++t) {
+            if (object.tree_probability[t].at<float>(y, x) >
+                object.tree_probability[best].at<float>(y, x)) {
+              best = t;
+            }
+          }
+          const cv::Vec3f c =
+              object.tree_coordinates_mm[best].at<cv::Vec3f>(y, x);
+          const cv::Vec3f g = render.object_coordinates_mm.at<cv::Vec3f>(y, x);
+          const ForestObject& box = forest.objects()[k];
+          const Eigen::Vector3f centre =
+              box.box_min_mm + 0.5f * box.box_size_mm;
+          tally.centre_errors_mm.push_back(static_cast<float>(
+              cv::norm(g - cv::Vec3f(centre.x(), centre.y(), centre.z()))));
+          tally.errors_mm.push_back(std::isnan(c[0])
+                                        ? std::numeric_limits<float>::infinity()
+                                        : static_cast<float>(cv::norm(c - g)));
+        }
+      }
+    }
+    if (progress) progress->Advance();
+  }
+
+  std::vector<ObjectForestAccuracy> accuracies;
+  for (size_t k = 0; k < forest.objects().size(); ++k) {
+    Tally& tally = tallies[k];
+    ObjectForestAccuracy accuracy;
+    accuracy.obj_id = forest.objects()[k].obj_id;
+    accuracy.num_images = tally.num_images;
+    accuracy.visible_pixels = static_cast<int64_t>(tally.errors_mm.size());
+    accuracy.iou = tally.united > 0
+                       ? static_cast<double>(tally.intersection) / tally.united
+                       : 0.0;
+    accuracy.trivial_iou =
+        tally.with_depth > 0
+            ? static_cast<double>(tally.truth) / tally.with_depth
+            : 0.0;
+    if (!tally.errors_mm.empty()) {
+      std::vector<float>& e = tally.errors_mm;
+      std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+      accuracy.median_error_mm = e[e.size() / 2];
+      accuracy.within_20mm =
+          static_cast<double>(std::count_if(
+              e.begin(), e.end(), [](float v) { return v <= 20.0f; })) /
+          e.size();
+      std::vector<float>& c = tally.centre_errors_mm;
+      std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
+      accuracy.trivial_median_error_mm = c[c.size() / 2];
+    }
+    accuracies.push_back(accuracy);
+  }
+  return accuracies;
+}
+
+cv::Mat ProbabilityImage(const cv::Mat& probability) {
+  cv::Mat grey;
+  probability.convertTo(grey, CV_8UC1, 255.0);
+  return grey;
+}
+
+cv::Mat CoordinateImage(const cv::Mat& coordinates_mm,
+                        const ForestObject& object) {
+  cv::Mat bgr = cv::Mat::zeros(coordinates_mm.size(), CV_8UC3);
+  for (int y = 0; y < coordinates_mm.rows; ++y) {
+    for (int x = 0; x < coordinates_mm.cols; ++x) {
+      const cv::Vec3f c = coordinates_mm.at<cv::Vec3f>(y, x);
+      if (std::isnan(c[0])) continue;
+      cv::Vec3b& out = bgr.at<cv::Vec3b>(y, x);
+      for (int a = 0; a < 3; ++a) {
+        const float relative =
+            (c[a] - object.box_min_mm[a]) / object.box_size_mm[a];
+        // Axis a goes to R, G, B: BGR index 2 - a.
+        out[2 - a] = static_cast<uint8_t>(
+            std::clamp(relative * 255.0f + 0.5f, 0.0f, 255.0f));
+      }
+    }
+  }
+  return bgr;
+}
+
+}  // namespace posesynth

@@ -1,0 +1,112 @@
+// The forest of Brachmann et al. 2014 at the paper's size: training time and
+// memory per million training pixels, and prediction time for a 640x480
+// frame with 3 trees on 1 and 2 threads. The data: a synthetic train and
+// test split of LM-O objects 1 and 5 (posesynth_generate's generator) at
+// 640x480, generated into the working directory on first use.
+//
+//   build/tests/forest_benchmark --benchmark_counters_tabular=true
+
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "posesynth/forest/forest.h"
+#include "posesynth/forest/forest_training_data.h"
+#include "posesynth/synth/dataset_generator.h"
+
+namespace posesynth {
+namespace {
+
+const std::string kRoot = "forest_benchmark_dataset";
+
+// Peak resident memory of the process in MiB (VmHWM of /proc/self/status).
+double PeakResidentMiB() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0.0;
+      status >> kib;
+      return kib / 1024.0;
+    }
+  }
+  return 0.0;
+}
+
+const BopDataset& Dataset() {
+  static const std::unique_ptr<BopDataset> dataset = [] {
+    if (!std::filesystem::exists(kRoot + "/test")) {
+      GeneratorConfig config;
+      config.models_root = POSESYNTH_TEST_DATA_DIR "/../../data/lmo";
+      config.obj_ids = {1, 5};
+      config.distractor_roots = {POSESYNTH_TEST_DATA_DIR
+                                 "/../../data/lm_extra"};
+      config.max_render_triangles = 20000;
+      config.images_per_scene = 30;
+      GenerateTrainSplit(config, kRoot, Rng(1));
+      config.num_scenes = 1;
+      config.images_per_scene = 2;
+      GenerateTestSplit(config, kRoot, Rng(2));
+    }
+    return std::make_unique<BopDataset>(kRoot);
+  }();
+  return *dataset;
+}
+
+const TrainingSet& Training() {
+  static const TrainingSet set = [] {
+    TrainingDataOptions options;
+    options.obj_ids = {1, 5};
+    options.max_render_triangles = 20000;
+    options.show_progress = false;
+    return BuildTrainingSet(Dataset(), options, Rng(3));
+  }();
+  return set;
+}
+
+// The paper's forest (ForestParameters' defaults), trained once.
+const Forest& PaperForest() {
+  static const Forest forest =
+      Forest::Train(Training(), ForestParameters(), 1, 0, false);
+  return forest;
+}
+
+void BM_TrainPaperForest(benchmark::State& state) {
+  const TrainingSet& set = Training();
+  const double before_mib = PeakResidentMiB();
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const Forest forest = Forest::Train(
+        set, ForestParameters(), 1, static_cast<int>(state.range(0)), false);
+    seconds = forest.training_statistics().seconds;
+    benchmark::DoNotOptimize(forest.trees().size());
+  }
+  const double million = set.pixels.size() / 1e6;
+  state.counters["pixels"] = static_cast<double>(set.pixels.size());
+  state.counters["s_per_Mpx"] = seconds / million;
+  state.counters["peak_MiB"] = PeakResidentMiB();
+  state.counters["train_MiB_per_Mpx"] =
+      (PeakResidentMiB() - before_mib) / million;
+}
+BENCHMARK(BM_TrainPaperForest)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_Predict640x480(benchmark::State& state) {
+  const Forest& forest = PaperForest();
+  const int scene_id = Dataset().SceneIds("test").front();
+  const Frame frame = Dataset().LoadFrame(
+      "test", scene_id, Dataset().ImageIds("test", scene_id).front());
+  for (auto _ : state) {
+    const ForestPrediction prediction = forest.Predict(
+        frame.rgb, frame.depth_mm, static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(prediction.objects.size());
+  }
+  state.counters["trees"] = forest.trees().size();
+  state.counters["threads"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_Predict640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace posesynth

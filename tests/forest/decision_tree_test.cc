@@ -1,0 +1,75 @@
+#include "posesynth/forest/decision_tree.h"
+
+#include <gtest/gtest.h>
+
+#include "posesynth/core/error.h"
+#include "synthetic_scene_testing.h"
+
+namespace posesynth {
+namespace {
+
+TreeLeaf Leaf(int num_objects) {
+  TreeLeaf leaf;
+  leaf.class_probability.assign(num_objects + 1, 1.0f / (num_objects + 1));
+  leaf.modes.resize(num_objects);
+  return leaf;
+}
+
+TEST(DecisionTreeTest, TrainingRespectsDepthAndNodeSizeLimits) {
+  Rng rng(11);
+  std::vector<testing::SyntheticScene> scenes;
+  for (int i = 0; i < 4; ++i) {
+    scenes.push_back(testing::MakeSyntheticScene(64, 48, &rng));
+  }
+  const TrainingSet set = testing::MakeSyntheticTrainingSet(scenes, &rng);
+  ForestParameters parameters;
+  parameters.max_depth = 6;
+  parameters.min_samples_per_node = 40;
+  parameters.features_per_node = 50;
+  parameters.max_offset_pxm = 6.0;
+  TreeStatistics statistics;
+  const DecisionTree tree =
+      DecisionTree::Train(set, parameters, Rng(1), 1, nullptr, &statistics);
+  EXPECT_LE(statistics.max_leaf_depth, 6);
+  EXPECT_GT(statistics.num_leaves, 4);
+  // Every leaf holds at least min_samples_per_node pixels.
+  EXPECT_LE(statistics.num_leaves, static_cast<int>(set.pixels.size()) /
+                                       parameters.min_samples_per_node);
+  EXPECT_EQ(statistics.num_nodes, 2 * statistics.num_leaves - 1);
+  EXPECT_EQ(static_cast<int>(tree.leaves().size()), statistics.num_leaves);
+  for (const TreeLeaf& leaf : tree.leaves()) {
+    float sum = 0.0f;
+    for (float p : leaf.class_probability) sum += p;
+    EXPECT_NEAR(sum, 1.0f, 1e-5f);
+  }
+}
+
+TEST(DecisionTreeTest, RejectsMalformedTrees) {
+  TreeNode root;
+  root.left = 1;
+  root.right = 2;
+  TreeNode leaf0, leaf1;
+  leaf0.leaf = 0;
+  leaf1.leaf = 1;
+  EXPECT_NO_THROW(DecisionTree({root, leaf0, leaf1}, {Leaf(2), Leaf(2)}, 2));
+  EXPECT_THROW(DecisionTree({}, {}, 2), Error);
+  TreeNode cycle = root;
+  cycle.left = 0;
+  EXPECT_THROW(DecisionTree({cycle, leaf0, leaf1}, {Leaf(2), Leaf(2)}, 2),
+               Error);
+  TreeNode out_of_range = root;
+  out_of_range.right = 3;
+  EXPECT_THROW(
+      DecisionTree({out_of_range, leaf0, leaf1}, {Leaf(2), Leaf(2)}, 2), Error);
+  EXPECT_THROW(DecisionTree({root, leaf0, leaf0}, {Leaf(2), Leaf(2)}, 2),
+               Error);
+  EXPECT_THROW(DecisionTree({root, leaf0, leaf1}, {Leaf(2), Leaf(1)}, 2),
+               Error);
+  TreeNode bad_channel = root;
+  bad_channel.feature.channel1 = 3;
+  EXPECT_THROW(DecisionTree({bad_channel, leaf0, leaf1}, {Leaf(2), Leaf(2)}, 2),
+               Error);
+}
+
+}  // namespace
+}  // namespace posesynth

@@ -1,0 +1,110 @@
+// The forest on a tiny synthetic BOP dataset of real LM-O models, generated
+// at test time: trained on the train split, evaluated on held-out test
+// scenes.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "posesynth/forest/forest.h"
+#include "posesynth/forest/forest_evaluation.h"
+#include "posesynth/forest/forest_training_data.h"
+#include "posesynth/synth/dataset_generator.h"
+
+namespace posesynth {
+namespace {
+
+const std::vector<int> kObjIds = {1, 5};  // LM-O ape and can
+
+class ForestBopTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    *root_ = std::string(POSESYNTH_BINARY_DIR) + "/forest_bop_test_dataset";
+    std::filesystem::remove_all(*root_);
+    GeneratorConfig config;
+    config.models_root = POSESYNTH_SOURCE_DIR "/data/lmo";
+    config.obj_ids = kObjIds;
+    config.distractor_roots = {POSESYNTH_SOURCE_DIR "/data/lm_extra"};
+    config.num_primitives = 4;
+    config.num_background_textures = 3;
+    config.max_render_triangles = 3000;
+    config.camera = KinectCamera(160, 120);
+    config.num_threads = 2;
+    config.train.min_distance_mm = 450.0;
+    config.train.max_distance_mm = 800.0;
+    config.images_per_scene = 24;
+    GenerateTrainSplit(config, *root_, Rng(1));
+    config.num_scenes = 2;
+    config.images_per_scene = 2;
+    config.test.distractors_per_scene = 2;
+    config.test.min_camera_distance_mm = 500.0;
+    config.test.max_camera_distance_mm = 800.0;
+    config.test.occlusion_level = 0.3;
+    GenerateTestSplit(config, *root_, Rng(2));
+
+    const BopDataset dataset(*root_);
+    TrainingDataOptions options;
+    options.obj_ids = kObjIds;
+    options.object_pixels_per_image = 400;
+    options.background_pixels_per_image = 400;
+    options.max_render_triangles = 3000;
+    options.num_threads = 2;
+    options.show_progress = false;
+    *training_set_ = BuildTrainingSet(dataset, options, Rng(3));
+    ForestParameters parameters;
+    parameters.max_depth = 20;
+    parameters.min_samples_per_node = 10;
+    parameters.features_per_node = 100;
+    // 5 px*m at the 160x120 image's focal length of 143 px span the ~35 mm
+    // of the paper's 20 px*m at 572 px.
+    parameters.max_offset_pxm = 5.0;
+    *forest_ = Forest::Train(*training_set_, parameters, 4, 2, false);
+  }
+
+  static inline std::string* root_ = new std::string();
+  static inline TrainingSet* training_set_ = new TrainingSet();
+  static inline Forest* forest_ = new Forest();
+};
+
+TEST_F(ForestBopTest, TrainingPixelsAreLabelledObjectsAndBackground) {
+  const std::vector<int64_t> counts = training_set_->ClassCounts();
+  ASSERT_EQ(counts.size(), 3u);
+  for (int64_t count : counts) EXPECT_GT(count, 1000);
+  // Object coordinates lie on the model, inside its models_info box.
+  const BopDataset dataset(*root_);
+  for (const TrainingPixel& pixel : training_set_->pixels) {
+    if (pixel.object < 0) continue;
+    const ForestObject& object = training_set_->objects[pixel.object];
+    for (int a = 0; a < 3; ++a) {
+      ASSERT_GE(pixel.coordinates_mm[a], object.box_min_mm[a] - 2.0f);
+      ASSERT_LE(pixel.coordinates_mm[a],
+                object.box_min_mm[a] + object.box_size_mm[a] + 2.0f);
+    }
+  }
+}
+
+TEST_F(ForestBopTest, SegmentsAndRegressesCoordinatesOnHeldOutScenes) {
+  const BopDataset dataset(*root_);
+  const std::vector<ObjectForestAccuracy> accuracies =
+      EvaluateForest(*forest_, dataset, "test", 0, 3000, 2, false);
+  ASSERT_EQ(accuracies.size(), kObjIds.size());
+  for (const ObjectForestAccuracy& a : accuracies) {
+    const double diameter_mm = dataset.models_info().at(a.obj_id).diameter_mm;
+    ASSERT_GT(a.visible_pixels, 100) << "obj " << a.obj_id;
+    // The trivial "everything is the object" predictor reaches the object's
+    // share of the image (a few percent here). A forest that segments the
+    // object at all must be far above it; with tiny images, Kinect noise and
+    // occlusion 0.3 is a floor, not a target.
+    EXPECT_GT(a.iou, 0.3) << "obj " << a.obj_id;
+    EXPECT_GT(a.iou, 3.0 * a.trivial_iou) << "obj " << a.obj_id;
+    // Predicting the box centre errs by about 0.3 diameter. A forest whose
+    // leaves pick out surface regions of one 5x5x5 cell (0.2 of the box per
+    // axis) halves that at least, and stays below a quarter diameter.
+    EXPECT_LT(a.median_error_mm, 0.5 * a.trivial_median_error_mm)
+        << "obj " << a.obj_id;
+    EXPECT_LT(a.median_error_mm, 0.25 * diameter_mm) << "obj " << a.obj_id;
+  }
+}
+
+}  // namespace
+}  // namespace posesynth

@@ -1,0 +1,40 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "posesynth/core/rng.h"
+#include "posesynth/forest/training_set.h"
+
+namespace posesynth {
+namespace testing {
+
+// A ray-cast RGB-D image of textured spheres in front of a textured wall,
+// with the ground truth the forest should predict: per pixel the index of
+// the visible sphere (-1 = background) and its object coordinate.
+struct SyntheticScene {
+  cv::Mat bgr;             // CV_8UC3
+  cv::Mat depth_mm;        // CV_32FC1
+  cv::Mat object;          // CV_32SC1, -1 background
+  cv::Mat coordinates_mm;  // CV_32FC3, object frame
+};
+
+// Sphere k has radius kSphereRadiusMm[k]; its colour changes smoothly with
+// the object coordinate, in a different range for each sphere.
+inline constexpr int kNumSyntheticObjects = 2;
+inline constexpr float kSphereRadiusMm[kNumSyntheticObjects] = {60.0f, 45.0f};
+
+// A width x height scene with both spheres at random places and depths in
+// [600, 1000] mm, turned randomly, in front of a wall at 1200 mm.
+SyntheticScene MakeSyntheticScene(int width, int height, Rng* rng);
+
+// The objects of the spheres (ids 1 and 2, boxes of the spheres).
+std::vector<ForestObject> SyntheticObjects();
+
+// All object pixels of the scenes and as many random background pixels.
+TrainingSet MakeSyntheticTrainingSet(const std::vector<SyntheticScene>& scenes,
+                                     Rng* rng);
+
+}  // namespace testing
+}  // namespace posesynth
