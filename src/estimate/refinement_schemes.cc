@@ -1,0 +1,22 @@
+#include "posesynth/estimate/refinement_schemes.h"
+
+#include "posesynth/core/error.h"
+#include "posesynth/estimate/inlier_refinement.h"
+
+namespace posesynth {
+
+std::unique_ptr<RefinementScheme> MakeRefinementScheme(
+    const std::string& name, const RefinementConfig& config) {
+  if (name == "none") return std::make_unique<NoRefinement>();
+  if (name == "inlier") return std::make_unique<InlierRefinement>(config);
+  std::string known;
+  for (const std::string& scheme : RefinementSchemeNames()) {
+    known += (known.empty() ? "" : ", ") + scheme;
+  }
+  throw Error("unknown refinement scheme '" + name + "' (known: " + known +
+              ")");
+}
+
+std::vector<std::string> RefinementSchemeNames() { return {"none", "inlier"}; }
+
+}  // namespace posesynth
