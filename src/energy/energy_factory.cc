@@ -9,6 +9,15 @@ std::unique_ptr<Energy> MakeEnergy(const std::string& name,
   if (name == "brachmann") {
     return std::make_unique<BrachmannEnergy>(config.brachmann);
   }
+  if (name == "cnn") {
+    if (config.cnn.weights_path.empty()) {
+      throw Error("energy 'cnn' needs a weights file (CnnEnergyConfig)");
+    }
+    return std::make_unique<CnnEnergy>(
+        std::make_shared<EnergyNetwork>(
+            EnergyNetwork::Load(config.cnn.weights_path)),
+        config.cnn);
+  }
   std::string known;
   for (const std::string& energy : EnergyNames()) {
     known += (known.empty() ? "" : ", ") + energy;
@@ -16,6 +25,6 @@ std::unique_ptr<Energy> MakeEnergy(const std::string& name,
   throw Error("unknown energy '" + name + "' (known: " + known + ")");
 }
 
-std::vector<std::string> EnergyNames() { return {"brachmann"}; }
+std::vector<std::string> EnergyNames() { return {"brachmann", "cnn"}; }
 
 }  // namespace posesynth

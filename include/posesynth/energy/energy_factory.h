@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "posesynth/energy/brachmann_energy.h"
+#include "posesynth/energy/cnn_energy.h"
 #include "posesynth/energy/energy.h"
 
 namespace posesynth {
@@ -12,9 +13,11 @@ namespace posesynth {
 // What any energy the factory makes may need. Each energy reads its part.
 struct EnergyFactoryConfig {
   BrachmannEnergyConfig brachmann;
+  CnnEnergyConfig cnn;  // cnn.weights_path: file of posesynth_train_cnn
 };
 
-// The energies by name: "brachmann" (BrachmannEnergy). Throws
+// The energies by name: "brachmann" (BrachmannEnergy), "cnn" (CnnEnergy
+// with the network of config.cnn.weights_path). Throws
 // posesynth::Error naming the known energies for any other name. Each call
 // makes a new instance (one per thread: energies render).
 std::unique_ptr<Energy> MakeEnergy(const std::string& name,
