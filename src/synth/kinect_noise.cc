@@ -128,12 +128,14 @@ cv::Mat KinectNoiseModel::Apply(const cv::Mat& depth_mm,
       edge.at<uint8_t>(y, x) = is_edge ? 255 : 0;
       if (shadow_mask.at<uint8_t>(y, x)) continue;
       // Normal from the back-projected neighbours (central differences,
-      // one-sided where a neighbour lies across an edge).
+      // one-sided where a neighbour lies across a jump of more than a
+      // quarter of the depth: steep surfaces, up to 85 degrees at 1 px of
+      // 2 mm, keep their neighbours; silhouettes get a one-sided normal).
       const Eigen::Vector3d p = camera.BackProject(Eigen::Vector2d(x, y), z);
       auto neighbour = [&](int nx, int ny, Eigen::Vector3d* q) {
         if (nx < 0 || ny < 0 || nx >= w || ny >= h) return false;
         const double zn = z_at(nx, ny);
-        if (!(zn > 0) || std::abs(zn - z) > jump) return false;
+        if (!(zn > 0) || std::abs(zn - z) > 0.25 * z) return false;
         *q = camera.BackProject(Eigen::Vector2d(nx, ny), zn);
         return true;
       };

@@ -1,5 +1,6 @@
 #include "posesynth/synth/resting_pose.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -88,7 +89,34 @@ Eigen::Matrix3d RestingRotation(const Mesh& mesh,
     } else {
       if (hull.size() >= 3 &&
           cv::pointPolygonTest(hull_f, cv::Point2f(c), false) > 0) {
-        return rotation;  // the support polygon holds the centre of mass
+        // The support polygon holds the centre of mass. Level flat
+        // contacts: turn their least-squares plane's normal onto +z.
+        std::vector<Eigen::Vector3d> support;
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (const Eigen::Vector3d& w : world) {
+          if (w.z() < z_min + contact_tolerance_mm) {
+            support.push_back(w);
+            mean += w;
+          }
+        }
+        mean /= static_cast<double>(support.size());
+        Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+        for (const Eigen::Vector3d& w : support) {
+          scatter += (w - mean) * (w - mean).transpose();
+        }
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter);
+        Eigen::Vector3d normal = solver.eigenvectors().col(0);
+        if (normal.z() < 0) normal = -normal;
+        // Only a flat support (a face of a box, not a scan's curved base,
+        // whose contacts would change when tilted) is levelled.
+        double residual = 0.0;
+        for (const Eigen::Vector3d& w : support) {
+          residual = std::max(residual, std::abs(normal.dot(w - mean)));
+        }
+        if (residual > 0.01) return rotation;
+        return Eigen::Quaterniond::FromTwoVectors(normal, up)
+                   .toRotationMatrix() *
+               rotation;
       }
       // The hull edge with the centre of mass farthest on its outer side.
       // For a segment (two contacts), both orientations are edges.

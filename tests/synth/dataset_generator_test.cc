@@ -5,9 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <opencv2/imgproc.hpp>
 #include <set>
 #include <sstream>
 
+#include "posesynth/core/error.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_scene.h"
 #include "posesynth/io/image_io.h"
@@ -113,7 +115,7 @@ void CheckSplit(const std::string& root, const std::string& split,
       EXPECT_GT(cv::countNonZero(frame.depth_mm > 0), 0);
       const std::string dir = dataset.ScenePath(split, scene_id);
       for (size_t i = 0; i < frame.gt.size(); ++i) {
-        char name[32];
+        char name[64];
         std::snprintf(name, sizeof(name), "/%06d_%06zu.png", im_id, i);
         const cv::Mat mask = ReadMaskImage(dir + "/mask" + name);
         const cv::Mat visib = ReadMaskImage(dir + "/mask_visib" + name);
@@ -182,7 +184,7 @@ TEST(DatasetGenerator, TrainSplitShowsOneObjectOverAClutteredBackground) {
     EXPECT_GE(z, config.train.min_distance_mm);
     EXPECT_LE(z, config.train.max_distance_mm);
     // The background is not one colour.
-    char name[32];
+    char name[64];
     std::snprintf(name, sizeof(name), "/%06d_000000.png", im_id);
     const cv::Mat mask =
         ReadMaskImage(dataset.ScenePath("train", 9) + "/mask" + name);

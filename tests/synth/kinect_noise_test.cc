@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "posesynth/core/error.h"
 #include "posesynth/render/renderer.h"
 #include "posesynth/synth/dataset_generator.h"
 #include "posesynth/synth/primitive_meshes.h"
@@ -82,20 +83,24 @@ TEST(KinectNoiseModel, NoiseOnAFlatPlaneHasTheSigmaOfTheFormula) {
 }
 
 TEST(KinectNoiseModel, GrazingSurfacesLoseTheirDepth) {
-  const Camera camera = KinectCamera(160, 120);
+  // 640x480: neighbouring pixels of the steep plane stay within a few
+  // percent of each other in depth near the image's centre column.
+  const Camera camera = KinectCamera(640, 480);
   const KinectNoiseModel model(NoDropout());
   Rng rng(3);
   auto valid_fraction = [&](double angle_deg) {
     const double a = angle_deg * M_PI / 180.0;
-    const Eigen::Vector3d normal(std::sin(a), 0.0, -std::cos(a));
-    const cv::Mat depth = PlaneDepth(camera, 1000.0, -normal);
+    const Eigen::Vector3d normal(-std::sin(a), 0.0, std::cos(a));
+    const cv::Mat depth = PlaneDepth(camera, 1000.0, normal);
     const cv::Mat no_shadow(depth.size(), CV_8UC1, cv::Scalar(0));
     const cv::Mat measured = model.Apply(depth, no_shadow, camera, rng);
-    // The central columns, where the viewing ray is nearly the optical axis.
-    const cv::Mat centre = measured.colRange(70, 90);
+    // Columns within 10 px of the principal point: depth 0.75-1.5 m.
+    const int cx = static_cast<int>(camera.cx());
+    const cv::Mat centre = measured.colRange(cx - 10, cx + 10);
     return cv::countNonZero(centre > 0) / static_cast<double>(centre.total());
   };
   EXPECT_GT(valid_fraction(30.0), 0.99);
+  EXPECT_GT(valid_fraction(60.0), 0.99);
   EXPECT_LT(valid_fraction(87.0), 0.01);
 }
 
@@ -151,8 +156,11 @@ TEST(KinectNoiseModel, ProjectorShadowLiesLeftOfABox) {
   }
   ASSERT_GT(left, 0);
   const double expected_px = camera.fx() * 75.0 * (1.0 / 800.0 - 1.0 / 1000.0);
+  // Near the box (the image's left border, which the projector does not
+  // reach either, lies farther out).
+  const int band = static_cast<int>(3 * expected_px);
   int shadow_left = 0, shadow_right = 0;
-  for (int x = 0; x < camera.width(); ++x) {
+  for (int x = left - band; x <= right + band; ++x) {
     if (!shadow.at<uint8_t>(row, x)) continue;
     if (x < left) ++shadow_left;
     if (x > right) ++shadow_right;
