@@ -1,0 +1,107 @@
+#include "posesynth/estimate/pose_estimator.h"
+
+#include <gtest/gtest.h>
+
+#include "../energy/synthetic_frame_testing.h"
+#include "posesynth/core/error.h"
+#include "posesynth/energy/brachmann_energy.h"
+
+namespace posesynth {
+namespace {
+
+using testing::MakeSyntheticFrame;
+using testing::SyntheticFrame;
+using testing::SyntheticFrameOptions;
+
+double AddMm(const Mesh& mesh, const Pose& a, const Pose& b) {
+  double sum = 0.0;
+  for (const Eigen::Vector3f& v : mesh.vertices_mm) {
+    sum += (a * v.cast<double>() - b * v.cast<double>()).norm();
+  }
+  return sum / mesh.vertices_mm.size();
+}
+
+// A lightly occluded object (the driller partly behind the ape) with exact
+// predictions of which 40% of the pixels carry outlier coordinates, and a
+// probability that also fires on part of the occluder.
+SyntheticFrame TinyScene() {
+  SyntheticFrameOptions options;
+  options.obj_id = 8;  // driller
+  options.occluder_obj_id = 1;
+  options.occluder_offset_mm = Eigen::Vector3d(60, 20, -150);
+  options.outlier_fraction = 0.4;
+  options.seed = 21;
+  SyntheticFrame frame = MakeSyntheticFrame(options);
+  frame.prediction.probability.setTo(0.3f, frame.depth_mm < 600.0f);
+  return frame;
+}
+
+PoseEstimatorConfig SmallConfig(const std::string& scheme) {
+  PoseEstimatorConfig config;
+  config.hypotheses.num_hypotheses = 60;
+  config.refinement_scheme = scheme;
+  config.refinement.inlier_num_refined = 5;
+  return config;
+}
+
+TEST(PoseEstimatorTest, FindsTheLightlyOccludedObject) {
+  const SyntheticFrame frame = TinyScene();
+  ASSERT_GT(frame.visible_fraction(), 0.5);
+  ASSERT_LT(frame.visible_fraction(), 0.97);
+  BrachmannEnergy energy((BrachmannEnergyConfig()));
+  PoseEstimator estimator(SmallConfig("inlier"), energy);
+  Rng rng(5);
+  const EstimateResult result = estimator.Estimate(frame.observation(), rng);
+  EXPECT_LT(AddMm(frame.model.mesh, result.estimate.pose, frame.truth),
+            0.1 * frame.model.info.diameter_mm);
+  EXPECT_EQ(result.stats.num_hypotheses, 60);
+  EXPECT_GT(result.stats.energy_evaluations, 60);
+  EXPECT_EQ(result.stats.energy_evaluations, energy.cost().evaluations);
+  EXPECT_GE(result.stats.hypothesis_attempts, 60);
+  EXPECT_GT(result.stats.scoring_s, 0.0);
+}
+
+TEST(PoseEstimatorTest, StagesComposeAndRepeatWithTheSeed) {
+  const SyntheticFrame frame = TinyScene();
+  BrachmannEnergy energy((BrachmannEnergyConfig()));
+  PoseEstimator estimator(SmallConfig("inlier"), energy);
+  Rng rng(9);
+  EstimateStats stats;
+  const std::vector<ScoredPose> scored =
+      estimator.ScoredHypotheses(frame.observation(), rng, &stats);
+  ASSERT_EQ(scored.size(), 60u);
+  for (size_t i = 1; i < scored.size(); ++i) {
+    EXPECT_LE(scored[i - 1].energy, scored[i].energy);
+  }
+  EXPECT_EQ(stats.energy_evaluations, 60);
+  // Refining the same hypotheses: "none" gives the first, "inlier" no worse.
+  const std::unique_ptr<RefinementScheme> none =
+      MakeRefinementScheme("none", RefinementConfig());
+  const ScoredPose best =
+      estimator.Refine(frame.observation(), scored, *none, rng, &stats);
+  EXPECT_EQ(best.energy, scored.front().energy);
+  const ScoredPose refined =
+      estimator.Refine(frame.observation(), scored, rng, &stats);
+  EXPECT_LE(refined.energy, best.energy);
+
+  // The same seed gives the same estimate.
+  Rng rng_a(33), rng_b(33);
+  const EstimateResult a = estimator.Estimate(frame.observation(), rng_a);
+  const EstimateResult b = estimator.Estimate(frame.observation(), rng_b);
+  EXPECT_EQ(a.estimate.energy, b.estimate.energy);
+  EXPECT_TRUE(a.estimate.pose.rotation() == b.estimate.pose.rotation());
+}
+
+TEST(PoseEstimatorTest, NoUsablePredictionIsAnError) {
+  SyntheticFrame frame = TinyScene();
+  frame.prediction.probability.setTo(0.0f);
+  BrachmannEnergy energy((BrachmannEnergyConfig()));
+  PoseEstimator estimator(SmallConfig("none"), energy);
+  Rng rng(1);
+  EXPECT_TRUE(estimator.ScoredHypotheses(frame.observation(), rng).empty());
+  EXPECT_THROW(estimator.Estimate(frame.observation(), rng), Error);
+  EXPECT_THROW(PoseEstimator(SmallConfig("bogus"), energy), Error);
+}
+
+}  // namespace
+}  // namespace posesynth
