@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "posesynth/estimate/annealing_scheme.h"
+#include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/refinement_scheme.h"
 
 namespace posesynth {
@@ -26,11 +28,18 @@ struct RefinementConfig {
   int inlier_window_px = 200;
   // Meshes rendered for the inlier search are decimated to this size.
   int inlier_max_triangles = 10000;
+  // "ceres", "inlier+ceres", "anneal": the Ceres stage (ceres_refinement.h)
+  // from the best ceres_num_starts hypotheses ("ceres") or from the inlier
+  // winner; "anneal" (annealing_scheme.h) polishes with the same stage.
+  CeresRefinementOptions ceres;
+  int ceres_num_starts = 1;
+  AnnealingOptions anneal;
 };
 
-// The schemes by name: "none" (the best hypothesis) and "inlier" (Brachmann
-// et al. 2014's inlier re-estimation). Throws posesynth::Error naming the
-// known schemes for any other name.
+// The schemes by name: "none" (the best hypothesis), "inlier" (Brachmann
+// et al. 2014's inlier re-estimation), "ceres" (CeresScheme), "inlier+ceres"
+// (ChainedScheme of the two) and "anneal" (AnnealingScheme). Throws
+// posesynth::Error naming the known schemes for any other name.
 std::unique_ptr<RefinementScheme> MakeRefinementScheme(
     const std::string& name, const RefinementConfig& config);
 
