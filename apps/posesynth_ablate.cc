@@ -1,0 +1,314 @@
+// posesynth_ablate: every refinement scheme on the same frames and the same
+// scored hypotheses (same seeds), for one energy, and one table: percent
+// correct per object and on average, mean rotation and translation error,
+// median seconds and energy evaluations per instance, and the failure
+// analysis of Krull et al. 2015, Sec. 5: among wrong estimates, those with
+// E(ground truth) < E(estimate) (failures of the optimiser) and the rest
+// (failures of the energy).
+//
+//   posesynth_ablate --ablate_dataset=/tmp/lmo_synth --ablate_forest=f.bin
+//       --ablate_energy=brachmann --ablate_output=/tmp/ablation   (one line)
+// writes /tmp/ablation.csv, /tmp/ablation.json and /tmp/ablation_instances.csv.
+
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "posesynth/core/error.h"
+#include "posesynth/core/progress_bar.h"
+#include "posesynth/core/rng.h"
+#include "posesynth/energy/energy_factory.h"
+#include "posesynth/estimate/ablation_summary.h"
+#include "posesynth/estimate/pose_estimator.h"
+#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/eval/pose_errors.h"
+#include "posesynth/forest/forest.h"
+#include "posesynth/io/bop_dataset.h"
+
+DEFINE_string(ablate_dataset, "", "BOP dataset root (required)");
+DEFINE_string(ablate_split, "test", "split to estimate on");
+DEFINE_string(ablate_objects, "",
+              "comma-separated object ids; empty: all of models_info.json");
+DEFINE_string(ablate_forest, "", "trained forest file (required)");
+DEFINE_string(ablate_energy, "brachmann", "energy: brachmann or cnn");
+DEFINE_string(ablate_schemes, "",
+              "comma-separated refinement schemes; empty: every scheme");
+DEFINE_int32(ablate_max_instances, 0, "instances used (0: all)");
+DEFINE_int32(ablate_num_hypotheses, 210,
+             "RANSAC hypotheses kept (Brachmann et al. 2014, Sec. 3.3)");
+DEFINE_uint64(ablate_seed, 1, "seed of hypotheses and schemes");
+DEFINE_int32(ablate_threads, 1, "worker threads (one energy each)");
+DEFINE_string(ablate_output, "",
+              "prefix of the .csv, .json and _instances.csv outputs; empty: "
+              "print only");
+// The schemes' own settings (see configs/paper.flags, section estimate:
+// refinement schemes).
+DEFINE_int32(ceres_max_iterations, 10, "L-BFGS iterations of the Ceres stage");
+DEFINE_int32(ceres_max_energy_evaluations, 200,
+             "energy evaluations of one Ceres refinement");
+DEFINE_double(ceres_stencil_step_px, 1.0,
+              "central-difference step, pixels of silhouette motion");
+DEFINE_int32(ceres_num_starts, 1, "scheme ceres: hypotheses refined");
+DEFINE_int32(anneal_num_chains, 4, "scheme anneal: distinct starts");
+DEFINE_int32(anneal_steps, 50, "scheme anneal: Metropolis steps per chain");
+DEFINE_double(anneal_initial_temperature, 0.5,
+              "scheme anneal: initial temperature / hypothesis energy spread");
+DEFINE_double(anneal_final_temperature, 0.005,
+              "scheme anneal: final temperature / hypothesis energy spread");
+
+namespace posesynth {
+namespace {
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ','))
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+std::vector<int> ParseIds(const std::string& text) {
+  std::vector<int> ids;
+  for (const std::string& item : SplitList(text)) {
+    size_t used = 0;
+    int id = 0;
+    try {
+      id = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || used == 0)
+      throw Error("--ablate_objects: '" + item + "' is not an object id");
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+RefinementConfig RefinementConfigFromFlags() {
+  RefinementConfig config;
+  config.ceres.max_iterations = FLAGS_ceres_max_iterations;
+  config.ceres.max_energy_evaluations = FLAGS_ceres_max_energy_evaluations;
+  config.ceres.stencil_step_px = FLAGS_ceres_stencil_step_px;
+  config.ceres_num_starts = FLAGS_ceres_num_starts;
+  config.anneal.num_chains = FLAGS_anneal_num_chains;
+  config.anneal.steps = FLAGS_anneal_steps;
+  config.anneal.initial_temperature = FLAGS_anneal_initial_temperature;
+  config.anneal.final_temperature = FLAGS_anneal_final_temperature;
+  return config;
+}
+
+// One annotated instance of a selected object.
+struct Instance {
+  int scene_id = 0;
+  int im_id = 0;
+  int gt_index = 0;
+  int obj_id = 0;
+};
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw Error(path + ": cannot write");
+}
+
+int Run() {
+  if (FLAGS_ablate_dataset.empty()) throw Error("--ablate_dataset is required");
+  if (FLAGS_ablate_forest.empty()) throw Error("--ablate_forest is required");
+  if (FLAGS_ablate_threads < 1) throw Error("--ablate_threads must be >= 1");
+  const BopDataset dataset(FLAGS_ablate_dataset);
+  std::vector<int> obj_ids = ParseIds(FLAGS_ablate_objects);
+  if (obj_ids.empty())
+    for (const auto& [obj_id, info] : dataset.models_info())
+      obj_ids.push_back(obj_id);
+  std::vector<std::string> schemes = SplitList(FLAGS_ablate_schemes);
+  if (schemes.empty()) schemes = RefinementSchemeNames();
+  const RefinementConfig refinement = RefinementConfigFromFlags();
+  for (const std::string& scheme : schemes)
+    MakeRefinementScheme(scheme, refinement);  // throws on an unknown name
+  MakeEnergy(FLAGS_ablate_energy, EnergyFactoryConfig());
+
+  std::printf("posesynth_ablate: seed %llu, energy %s\n%s\n",
+              static_cast<unsigned long long>(FLAGS_ablate_seed),
+              FLAGS_ablate_energy.c_str(),
+              gflags::CommandlineFlagsIntoString().c_str());
+
+  const Forest forest = Forest::Load(FLAGS_ablate_forest);
+  std::map<int, ObjectModel> models, eval_models;
+  std::map<int, std::unique_ptr<PoseErrors>> errors;
+  for (const int obj_id : obj_ids) {
+    models[obj_id] = dataset.LoadModel(obj_id);
+    eval_models[obj_id] = dataset.LoadEvalModel(obj_id);
+    errors[obj_id] = std::make_unique<PoseErrors>(eval_models[obj_id]);
+  }
+
+  // The instances, grouped by frame (the forest runs once per frame).
+  std::vector<std::vector<Instance>> frames;
+  int num_instances = 0;
+  for (const int scene_id : dataset.SceneIds(FLAGS_ablate_split)) {
+    for (const int im_id : dataset.ImageIds(FLAGS_ablate_split, scene_id)) {
+      const Frame frame =
+          dataset.LoadFrame(FLAGS_ablate_split, scene_id, im_id);
+      std::vector<Instance> instances;
+      for (int k = 0; k < static_cast<int>(frame.gt.size()); ++k) {
+        const int obj_id = frame.gt[k].obj_id;
+        if (std::find(obj_ids.begin(), obj_ids.end(), obj_id) == obj_ids.end())
+          continue;
+        if (FLAGS_ablate_max_instances > 0 &&
+            num_instances >= FLAGS_ablate_max_instances)
+          break;
+        instances.push_back({scene_id, im_id, k, obj_id});
+        ++num_instances;
+      }
+      if (!instances.empty()) frames.push_back(instances);
+    }
+  }
+  if (num_instances == 0) throw Error("no instance of the selected objects");
+
+  // records[instance number][scheme]
+  std::vector<std::vector<AblationRecord>> records(num_instances);
+  std::vector<int> first_instance(frames.size());
+  for (size_t f = 1; f < frames.size(); ++f)
+    first_instance[f] = first_instance[f - 1] + frames[f - 1].size();
+
+  ProgressBar progress(num_instances, "ablating refinement schemes",
+                       "instances");
+  std::atomic<size_t> next_frame{0};
+  std::mutex error_mutex;
+  std::string worker_error;
+  auto worker = [&]() {
+    try {
+      std::unique_ptr<Energy> energy =
+          MakeEnergy(FLAGS_ablate_energy, EnergyFactoryConfig());
+      PoseEstimatorConfig config;
+      config.hypotheses.num_hypotheses = FLAGS_ablate_num_hypotheses;
+      config.hypotheses.max_attempts = std::max<int64_t>(
+          config.hypotheses.max_attempts, 100LL * FLAGS_ablate_num_hypotheses);
+      config.refinement = refinement;
+      PoseEstimator estimator(config, *energy);
+      std::vector<std::unique_ptr<RefinementScheme>> scheme_objects;
+      for (const std::string& scheme : schemes)
+        scheme_objects.push_back(MakeRefinementScheme(scheme, refinement));
+      for (size_t f = next_frame++; f < frames.size(); f = next_frame++) {
+        const Instance& head = frames[f].front();
+        const Frame frame =
+            dataset.LoadFrame(FLAGS_ablate_split, head.scene_id, head.im_id);
+        const ForestPrediction prediction =
+            forest.Predict(frame.rgb, frame.depth_mm, 1);
+        for (size_t k = 0; k < frames[f].size(); ++k) {
+          const Instance& instance = frames[f][k];
+          const int number = first_instance[f] + static_cast<int>(k);
+          Observation observation;
+          observation.camera = &frame.camera;
+          observation.depth_mm = &frame.depth_mm;
+          observation.prediction = &prediction.ForObject(instance.obj_id);
+          observation.model = &models.at(instance.obj_id);
+          const Pose& truth = frame.gt[instance.gt_index].pose;
+          const PoseErrors& pose_errors = *errors.at(instance.obj_id);
+
+          const uint64_t key =
+              (static_cast<uint64_t>(instance.scene_id) << 40) |
+              (static_cast<uint64_t>(instance.im_id) << 8) |
+              static_cast<uint64_t>(instance.gt_index);
+          Rng hypothesis_rng = Rng(FLAGS_ablate_seed).Fork(2 * key);
+          EstimateStats hypothesis_stats;
+          const std::vector<ScoredPose> hypotheses = estimator.ScoredHypotheses(
+              observation, hypothesis_rng, &hypothesis_stats);
+          const double truth_energy = energy->Evaluate(observation, truth);
+          for (size_t s = 0; s < schemes.size(); ++s) {
+            AblationRecord record;
+            record.scheme = schemes[s];
+            record.obj_id = instance.obj_id;
+            record.truth_energy = truth_energy;
+            EstimateStats stats = hypothesis_stats;
+            Pose estimate;
+            if (hypotheses.empty()) {
+              record.estimate_energy = energy->Evaluate(observation, estimate);
+            } else {
+              Rng scheme_rng = Rng(FLAGS_ablate_seed).Fork(2 * key + 1);
+              const ScoredPose refined =
+                  estimator.Refine(observation, hypotheses, *scheme_objects[s],
+                                   scheme_rng, &stats);
+              estimate = refined.pose;
+              record.estimate_energy = refined.energy;
+            }
+            record.correct =
+                !hypotheses.empty() && pose_errors.IsCorrect(estimate, truth);
+            record.rotation_error_deg =
+                PoseErrors::RotationErrorDeg(estimate, truth);
+            record.translation_error_mm =
+                PoseErrors::TranslationErrorMm(estimate, truth);
+            record.seconds = stats.total_s();
+            record.energy_evaluations = stats.energy_evaluations;
+            records[number].push_back(record);
+          }
+          progress.Advance();
+        }
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      worker_error = e.what();
+      next_frame = frames.size();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < FLAGS_ablate_threads; ++t) threads.emplace_back(worker);
+  for (std::thread& thread : threads) thread.join();
+  if (!worker_error.empty()) throw Error(worker_error);
+
+  std::vector<AblationRecord> all;
+  for (const auto& per_instance : records)
+    all.insert(all.end(), per_instance.begin(), per_instance.end());
+  const std::vector<AblationRow> rows = SummariseAblation(all, schemes);
+  std::printf("\n%d instances, %zu frames, energy %s\n%s", num_instances,
+              frames.size(), FLAGS_ablate_energy.c_str(),
+              AblationTable(rows).c_str());
+  if (!FLAGS_ablate_output.empty()) {
+    WriteFile(FLAGS_ablate_output + ".csv", AblationCsv(rows));
+    WriteFile(FLAGS_ablate_output + ".json", AblationJson(rows));
+    std::ostringstream instances;
+    instances << "scheme,obj_id,correct,rotation_error_deg,translation_error_"
+                 "mm,seconds,energy_evaluations,estimate_energy,truth_"
+                 "energy\n";
+    instances.precision(10);
+    for (const AblationRecord& r : all) {
+      instances << r.scheme << "," << r.obj_id << "," << r.correct << ","
+                << r.rotation_error_deg << "," << r.translation_error_mm << ","
+                << r.seconds << "," << r.energy_evaluations << ","
+                << r.estimate_energy << "," << r.truth_energy << "\n";
+    }
+    WriteFile(FLAGS_ablate_output + "_instances.csv", instances.str());
+    std::printf("wrote %s.csv, %s.json, %s_instances.csv\n",
+                FLAGS_ablate_output.c_str(), FLAGS_ablate_output.c_str(),
+                FLAGS_ablate_output.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace posesynth
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage(
+      "runs every refinement scheme on the same hypotheses and prints the "
+      "ablation table (see the file's header)");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  try {
+    return posesynth::Run();
+  } catch (const posesynth::Error& error) {
+    std::fprintf(stderr, "posesynth_ablate: %s\n", error.what());
+    return 1;
+  }
+}
