@@ -4,9 +4,9 @@
 // and with --forest_visualize writes probability and object-coordinate PNGs
 // (Krull et al. 2015, Fig. 2b).
 //
-//   posesynth_train_forest --flagfile=configs/small.flags \
-//       --forest_dataset=/tmp/lmo_synth --forest_output=/tmp/forest.bin \
-//       --forest_visualize=/tmp/forest_png
+//   posesynth_train_forest --flagfile=configs/small.flags
+//       --forest_dataset=/tmp/lmo_synth --forest_output=/tmp/forest.bin
+//       --forest_visualize=/tmp/forest_png        (one command line)
 // With --forest_input=<file> it skips training and evaluates/visualises
 // that forest.
 

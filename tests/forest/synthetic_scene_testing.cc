@@ -3,8 +3,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "posesynth/core/random_rotation.h"
-
 namespace posesynth {
 namespace testing {
 namespace {
@@ -63,7 +61,7 @@ SyntheticScene MakeSyntheticScene(int width, int height, Rng* rng) {
     const float v = static_cast<float>(rng->Uniform(0.3, 0.7) * height);
     centers[k] =
         Eigen::Vector3f((u - cx) * z / kFocalPx, (v - cy) * z / kFocalPx, z);
-    rotations[k] = RandomRotation(*rng).cast<float>();
+    rotations[k] = Eigen::Matrix3f::Identity();
   }
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {

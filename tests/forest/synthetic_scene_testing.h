@@ -26,7 +26,10 @@ inline constexpr int kNumSyntheticObjects = 2;
 inline constexpr float kSphereRadiusMm[kNumSyntheticObjects] = {60.0f, 45.0f};
 
 // A width x height scene with both spheres at random places and depths in
-// [600, 1000] mm, turned randomly, in front of a wall at 1200 mm.
+// [600, 1000] mm, in front of a wall at 1200 mm. The spheres keep the
+// camera's orientation (their frame axes are the camera's): where a pixel
+// lies on a sphere's silhouette then determines its object coordinate, which
+// the depth-normalised features must recover at every distance.
 SyntheticScene MakeSyntheticScene(int width, int height, Rng* rng);
 
 // The objects of the spheres (ids 1 and 2, boxes of the spheres).
