@@ -1,0 +1,73 @@
+#pragma once
+
+// The command-line settings of the pose estimator (RANSAC hypotheses,
+// refinement schemes, energies), shared by the apps that run it. Defined in
+// a header because each app is one translation unit; include it once.
+
+#include <gflags/gflags.h>
+
+#include "posesynth/energy/energy_factory.h"
+#include "posesynth/estimate/pose_estimator.h"
+
+// Hypotheses (Brachmann et al. 2014, Sec. 3.3).
+DEFINE_int32(num_hypotheses, 210, "RANSAC hypotheses kept");
+DEFINE_int64(hypothesis_max_attempts, 21000, "pixel triplets drawn at most");
+DEFINE_double(hypothesis_max_residual_diameters, 0.05,
+              "keep a hypothesis when its 3 pairs agree within this many "
+              "diameters");
+DEFINE_double(hypothesis_radius_diameters, 0.5,
+              "2nd and 3rd pixel within this many projected diameters");
+// Refinement (Brachmann et al. 2014, Sec. 3.3).
+DEFINE_string(refinement, "inlier", "refinement scheme (none, inlier, ...)");
+DEFINE_int32(inlier_num_refined, 25, "hypotheses refined by 'inlier'");
+DEFINE_double(inlier_threshold_mm, 20.0, "inlier distance");
+DEFINE_int32(inlier_max_steps, 100, "re-estimations per hypothesis");
+DEFINE_int32(inlier_min_inliers, 3, "stop below this many inliers");
+DEFINE_int32(inlier_window_px, 200, "mask window for the inlier search, px");
+// Energy.
+DEFINE_string(energy, "brachmann", "energy (brachmann, ...)");
+DEFINE_double(brachmann_depth_weight, 1.0, "lambda_depth");
+DEFINE_double(brachmann_coordinate_weight, 1.0, "lambda_coord");
+DEFINE_double(brachmann_probability_weight, 1.0, "lambda_obj");
+DEFINE_double(brachmann_depth_threshold_mm, 50.0, "tau_depth, mm");
+DEFINE_double(brachmann_coordinate_threshold_mm, 50.0, "tau_coord, mm");
+DEFINE_double(brachmann_min_probability, 0.01,
+              "-log p truncated at -log(this)");
+DEFINE_int32(brachmann_window_px, 128, "rendered window, px a side at most");
+DEFINE_int32(energy_max_triangles, 10000,
+             "meshes rendered inside energies are decimated to this");
+
+namespace posesynth {
+
+inline EnergyFactoryConfig EnergyConfigFromFlags() {
+  EnergyFactoryConfig config;
+  BrachmannEnergyConfig& b = config.brachmann;
+  b.depth_weight = FLAGS_brachmann_depth_weight;
+  b.coordinate_weight = FLAGS_brachmann_coordinate_weight;
+  b.probability_weight = FLAGS_brachmann_probability_weight;
+  b.depth_threshold_mm = FLAGS_brachmann_depth_threshold_mm;
+  b.coordinate_threshold_mm = FLAGS_brachmann_coordinate_threshold_mm;
+  b.min_probability = FLAGS_brachmann_min_probability;
+  b.window_px = FLAGS_brachmann_window_px;
+  b.max_triangles = FLAGS_energy_max_triangles;
+  return config;
+}
+
+inline PoseEstimatorConfig EstimatorConfigFromFlags() {
+  PoseEstimatorConfig config;
+  config.hypotheses.num_hypotheses = FLAGS_num_hypotheses;
+  config.hypotheses.max_attempts = FLAGS_hypothesis_max_attempts;
+  config.hypotheses.max_residual_diameters =
+      FLAGS_hypothesis_max_residual_diameters;
+  config.hypotheses.sample_radius_diameters = FLAGS_hypothesis_radius_diameters;
+  config.refinement_scheme = FLAGS_refinement;
+  config.refinement.inlier_num_refined = FLAGS_inlier_num_refined;
+  config.refinement.inlier_threshold_mm = FLAGS_inlier_threshold_mm;
+  config.refinement.inlier_max_steps = FLAGS_inlier_max_steps;
+  config.refinement.inlier_min_inliers = FLAGS_inlier_min_inliers;
+  config.refinement.inlier_window_px = FLAGS_inlier_window_px;
+  config.refinement.inlier_max_triangles = FLAGS_energy_max_triangles;
+  return config;
+}
+
+}  // namespace posesynth

@@ -1,0 +1,322 @@
+// posesynth_estimate: estimates the 6D pose of every annotated instance of
+// the chosen objects in a BOP dataset split with the forest of Brachmann et
+// al. 2014, RANSAC hypotheses, an energy and a refinement scheme, and writes
+// the BOP results CSV that posesynth_eval reads.
+//
+//   posesynth_estimate --flagfile=configs/paper.flags --dataset=/tmp/lmo
+//       --split=test --forest=/tmp/forest.bin --output=/tmp/results.csv
+//
+// --shard=i --num_shards=n runs the i-th of n contiguous blocks of the
+// frame list; the n CSVs (without their headers after the first)
+// concatenate to the single-process CSV, since frame k draws from
+// Rng(seed).Fork(k) whatever the shard and thread.
+
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "estimate_flags.h"
+#include "posesynth/core/error.h"
+#include "posesynth/core/progress_bar.h"
+#include "posesynth/core/rng.h"
+#include "posesynth/eval/overlay.h"
+#include "posesynth/forest/forest.h"
+#include "posesynth/io/bop_dataset.h"
+#include "posesynth/io/bop_results.h"
+#include "posesynth/io/image_io.h"
+#include "posesynth/render/renderer.h"
+
+DEFINE_string(dataset, "", "BOP dataset root (required)");
+DEFINE_string(split, "test", "split of the dataset");
+DEFINE_string(objects, "",
+              "comma-separated object ids; empty: every object of the forest");
+DEFINE_string(forest, "", "forest file from posesynth_train_forest (required)");
+DEFINE_string(output, "results.csv",
+              "BOP results CSV; its stage timings go to <output>.timing.csv");
+DEFINE_string(overlays, "",
+              "directory for overlay PNGs (truth green, estimate blue)");
+DEFINE_int32(threads, 1, "frames estimated in parallel");
+DEFINE_uint64(seed, 1, "random seed; frame k uses Rng(seed).Fork(k)");
+DEFINE_int32(shard, 0, "this process's block of the frame list");
+DEFINE_int32(num_shards, 1, "blocks the frame list is split into");
+DEFINE_int32(max_frames, 0, "use only the first N frames (0: all)");
+
+namespace posesynth {
+namespace {
+
+struct FrameId {
+  int scene_id = 0;
+  int im_id = 0;
+};
+
+// What was estimated for one instance.
+struct InstanceResult {
+  PoseEstimate estimate;
+  EstimateStats stats;
+  double forest_s = 0.0;  // the frame's forest prediction
+};
+
+std::vector<int> ParseIds(const std::string& text) {
+  std::vector<int> ids;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (item.empty()) continue;
+    size_t used = 0;
+    int id = 0;
+    try {
+      id = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size()) {
+      throw Error("--objects: '" + item + "' is not an object id");
+    }
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+double Percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const size_t index = std::min(
+      values.size() - 1, static_cast<size_t>(q * (values.size() - 1) + 0.5));
+  return values[index];
+}
+
+cv::Mat Silhouette(Renderer& renderer, int mesh_id, const Camera& camera,
+                   const Pose& pose) {
+  const RenderOutput render = renderer.Render(camera, {{mesh_id, pose, 1}});
+  return render.label != 0;
+}
+
+int Run() {
+  if (FLAGS_dataset.empty() || FLAGS_forest.empty()) {
+    throw Error("--dataset and --forest are required");
+  }
+  if (FLAGS_num_shards < 1 || FLAGS_shard < 0 ||
+      FLAGS_shard >= FLAGS_num_shards || FLAGS_threads < 1) {
+    throw Error("--shard must lie in [0, --num_shards) and --threads >= 1");
+  }
+  // llvmpipe renders on the calling thread; parallelism comes from --threads.
+  setenv("LP_NUM_THREADS", "0", 0);
+
+  const BopDataset dataset(FLAGS_dataset);
+  const Forest forest = Forest::Load(FLAGS_forest);
+  std::vector<int> obj_ids = ParseIds(FLAGS_objects);
+  if (obj_ids.empty()) {
+    for (const ForestObject& object : forest.objects()) {
+      obj_ids.push_back(object.obj_id);
+    }
+  }
+  const std::set<int> wanted(obj_ids.begin(), obj_ids.end());
+  std::map<int, ObjectModel> models;
+  for (int obj_id : obj_ids) models.emplace(obj_id, dataset.LoadModel(obj_id));
+  const EnergyFactoryConfig energy_config = EnergyConfigFromFlags();
+  const PoseEstimatorConfig estimator_config = EstimatorConfigFromFlags();
+  // Fail on bad settings before the long loop.
+  MakeEnergy(FLAGS_energy, energy_config);
+  MakeRefinementScheme(estimator_config.refinement_scheme,
+                       estimator_config.refinement);
+
+  std::vector<FrameId> frames;
+  for (int scene_id : dataset.SceneIds(FLAGS_split)) {
+    for (int im_id : dataset.ImageIds(FLAGS_split, scene_id)) {
+      frames.push_back({scene_id, im_id});
+    }
+  }
+  if (FLAGS_max_frames > 0 &&
+      static_cast<int>(frames.size()) > FLAGS_max_frames) {
+    frames.resize(FLAGS_max_frames);
+  }
+  const size_t begin = frames.size() * FLAGS_shard / FLAGS_num_shards;
+  const size_t end = frames.size() * (FLAGS_shard + 1) / FLAGS_num_shards;
+  std::cout << "posesynth_estimate: seed " << FLAGS_seed << ", energy "
+            << FLAGS_energy << ", refinement " << FLAGS_refinement
+            << ", frames " << begin << ".." << end << " of " << frames.size()
+            << " (shard " << FLAGS_shard << "/" << FLAGS_num_shards << "), "
+            << FLAGS_threads << " threads\n"
+            << "configuration:\n"
+            << gflags::CommandlineFlagsIntoString() << std::flush;
+
+  std::vector<std::vector<InstanceResult>> results(end - begin);
+  std::vector<std::string> failures;
+  std::mutex failures_mutex;
+  std::atomic<size_t> next(begin);
+  ProgressBar progress(static_cast<int64_t>(end - begin), "estimating", "img");
+  auto worker = [&]() {
+    const std::unique_ptr<Energy> energy =
+        MakeEnergy(FLAGS_energy, energy_config);
+    PoseEstimator estimator(estimator_config, *energy);
+    std::unique_ptr<Renderer> overlay_renderer;
+    std::map<int, int> overlay_meshes;
+    for (size_t k = next++; k < end; k = next++) {
+      const FrameId& id = frames[k];
+      const Frame frame = dataset.LoadFrame(FLAGS_split, id.scene_id, id.im_id);
+      if (frame.depth_mm.empty() || frame.rgb.empty()) {
+        throw Error(dataset.ScenePath(FLAGS_split, id.scene_id) + " image " +
+                    std::to_string(id.im_id) + ": needs rgb and depth");
+      }
+      const auto forest_start = std::chrono::steady_clock::now();
+      const ForestPrediction prediction =
+          forest.Predict(frame.rgb, frame.depth_mm, 1);
+      const double forest_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                        forest_start)
+              .count();
+      Rng rng = Rng(FLAGS_seed).Fork(k);
+      std::vector<InstanceResult>& frame_results = results[k - begin];
+      cv::Mat overlay;
+      for (const GroundTruthInstance& instance : frame.gt) {
+        if (!wanted.count(instance.obj_id)) continue;
+        const ObjectModel& model = models.at(instance.obj_id);
+        Observation observation;
+        observation.camera = &frame.camera;
+        observation.depth_mm = &frame.depth_mm;
+        observation.prediction = &prediction.ForObject(instance.obj_id);
+        observation.model = &model;
+        InstanceResult result;
+        result.forest_s = forest_s;
+        try {
+          const EstimateResult estimate = estimator.Estimate(observation, rng);
+          result.stats = estimate.stats;
+          result.estimate.pose = estimate.estimate.pose;
+          result.estimate.score = -estimate.estimate.energy;
+        } catch (const Error& error) {
+          std::lock_guard<std::mutex> lock(failures_mutex);
+          failures.push_back("scene " + std::to_string(id.scene_id) +
+                             " image " + std::to_string(id.im_id) + ": " +
+                             error.what());
+          continue;
+        }
+        result.estimate.scene_id = id.scene_id;
+        result.estimate.im_id = id.im_id;
+        result.estimate.obj_id = instance.obj_id;
+        frame_results.push_back(result);
+        if (!FLAGS_overlays.empty()) {
+          if (!overlay_renderer) {
+            overlay_renderer = std::make_unique<Renderer>(
+                frame.camera.width(), frame.camera.height());
+          }
+          if (!overlay_meshes.count(instance.obj_id)) {
+            overlay_meshes[instance.obj_id] =
+                overlay_renderer->AddMesh(Decimate(model.mesh, 20000));
+          }
+          const int mesh_id = overlay_meshes[instance.obj_id];
+          overlay =
+              DrawPoseOverlay(overlay.empty() ? frame.rgb : overlay,
+                              Silhouette(*overlay_renderer, mesh_id,
+                                         frame.camera, instance.pose),
+                              Silhouette(*overlay_renderer, mesh_id,
+                                         frame.camera, result.estimate.pose));
+        }
+      }
+      // BOP's time is per image: the forest plus every estimate in it.
+      double image_s = forest_s;
+      for (const InstanceResult& r : frame_results)
+        image_s += r.stats.total_s();
+      for (InstanceResult& r : frame_results) r.estimate.time_s = image_s;
+      if (!overlay.empty()) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "/%06d_%06d.png", id.scene_id,
+                      id.im_id);
+        WriteColorImage(FLAGS_overlays + name, overlay);
+      }
+      progress.Advance();
+    }
+  };
+  std::vector<std::thread> threads;
+  std::exception_ptr worker_error;
+  std::mutex error_mutex;
+  for (int t = 0; t < FLAGS_threads; ++t) {
+    threads.emplace_back([&]() {
+      try {
+        worker();
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!worker_error) worker_error = std::current_exception();
+        next = end;
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  if (worker_error) std::rethrow_exception(worker_error);
+
+  std::vector<PoseEstimate> estimates;
+  std::ofstream timing(FLAGS_output + ".timing.csv");
+  if (!timing) throw Error(FLAGS_output + ".timing.csv: cannot write");
+  timing << "scene_id,im_id,obj_id,energy,forest_s,hypotheses_s,scoring_s,"
+            "refinement_s,hypothesis_attempts,energy_evaluations,renders\n";
+  std::vector<double> forest_s, hypotheses_s, scoring_s, refinement_s, total_s,
+      evaluations;
+  for (const std::vector<InstanceResult>& frame_results : results) {
+    for (const InstanceResult& r : frame_results) {
+      estimates.push_back(r.estimate);
+      timing << r.estimate.scene_id << ',' << r.estimate.im_id << ','
+             << r.estimate.obj_id << ',' << -r.estimate.score << ','
+             << r.forest_s << ',' << r.stats.hypotheses_s << ','
+             << r.stats.scoring_s << ',' << r.stats.refinement_s << ','
+             << r.stats.hypothesis_attempts << ',' << r.stats.energy_evaluations
+             << ',' << r.stats.renders << '\n';
+      forest_s.push_back(r.forest_s);
+      hypotheses_s.push_back(r.stats.hypotheses_s);
+      scoring_s.push_back(r.stats.scoring_s);
+      refinement_s.push_back(r.stats.refinement_s);
+      total_s.push_back(r.forest_s + r.stats.total_s());
+      evaluations.push_back(static_cast<double>(r.stats.energy_evaluations));
+    }
+  }
+  WriteBopResults(FLAGS_output, estimates);
+
+  std::printf("\n%zu estimates written to %s (stage timings: %s.timing.csv)\n",
+              estimates.size(), FLAGS_output.c_str(), FLAGS_output.c_str());
+  for (const std::string& failure : failures) {
+    std::printf("no estimate: %s\n", failure.c_str());
+  }
+  std::printf("%-26s %10s %10s\n", "per estimate", "median", "p90");
+  auto row = [](const char* name, const std::vector<double>& v, double scale) {
+    std::printf("%-26s %10.1f %10.1f\n", name, scale * Percentile(v, 0.5),
+                scale * Percentile(v, 0.9));
+  };
+  row("forest (ms, per image)", forest_s, 1e3);
+  row("hypotheses (ms)", hypotheses_s, 1e3);
+  row("scoring (ms)", scoring_s, 1e3);
+  row("refinement (ms)", refinement_s, 1e3);
+  row("total (ms)", total_s, 1e3);
+  row("energy evaluations", evaluations, 1.0);
+  return 0;
+}
+
+}  // namespace
+}  // namespace posesynth
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage(
+      "posesynth_estimate --dataset=ROOT --forest=FILE [--split=test] "
+      "[--energy=brachmann] [--refinement=inlier] [--output=results.csv]");
+  // The flagfiles of configs/ hold every app's section: flags of other
+  // apps are not errors.
+  gflags::AllowCommandLineReparsing();
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  try {
+    return posesynth::Run();
+  } catch (const posesynth::Error& error) {
+    std::fprintf(stderr, "posesynth_estimate: %s\n", error.what());
+    return 1;
+  }
+}
