@@ -23,12 +23,12 @@ ObjectModel Model(bool full) {
 const Pose kTruth(Eigen::AngleAxisd(0.5, Eigen::Vector3d(1, 2, 3).normalized())
                       .toRotationMatrix(),
                   Eigen::Vector3d(20, -30, 900));
-// 5 degrees and 8 mm off.
+// A near miss: 5 degrees about the object's y axis and 8 mm off.
 const Pose kEstimate =
+    Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(8, 0, 0)) * kTruth *
     Pose(Eigen::AngleAxisd(5.0 * M_PI / 180.0, Eigen::Vector3d::UnitY())
              .toRotationMatrix(),
-         Eigen::Vector3d(8, 0, 0)) *
-    kTruth;
+         Eigen::Vector3d::Zero());
 
 void BM_BuildKdTree(benchmark::State& state) {
   const ObjectModel model = Model(state.range(0) == 1);
