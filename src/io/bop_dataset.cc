@@ -21,8 +21,9 @@ std::string Id6(int id) {
   return text;
 }
 
+// A scene folder's name: up to 9 digits.
 bool IsNumber(const std::string& name) {
-  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+  return !name.empty() && name.size() <= 9 && std::all_of(name.begin(), name.end(), [](char c) {
     return c >= '0' && c <= '9';
   });
 }
@@ -43,6 +44,7 @@ struct BopDataset::Cache {
 
 BopDataset::BopDataset(std::string root)
     : root_(std::move(root)), cache_(std::make_shared<Cache>()) {
+  while (root_.size() > 1 && root_.back() == '/') root_.pop_back();
   if (!fs::is_directory(root_)) {
     throw Error(root_ + ": BOP dataset root is not a directory");
   }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bop_pose.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -111,11 +112,7 @@ std::vector<PoseEstimate> ReadBopResults(const std::string& path) {
     const auto rotation = ParseVector<9>(columns[4], "R", where);
     const auto translation = ParseVector<3>(columns[5], "t", where);
     estimate.time_s = ParseNumber(columns[6], "time", where);
-    try {
-      estimate.pose = Pose::FromBop(rotation, translation);
-    } catch (const Error& e) {
-      throw Error(where + ": " + e.what());
-    }
+    estimate.pose = PoseFromBopFile(rotation, translation, "R", where);
     estimates.push_back(estimate);
   }
   if (file.bad()) throw Error(path + ": reading failed");

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bop_pose.h"
 #include "json_fields.h"
 #include "posesynth/core/error.h"
 
@@ -66,11 +67,8 @@ SceneGroundTruth ReadSceneGroundTruth(const std::string& path) {
               jf::NumberArray<9>(array[i], "cam_R_m2c", where);
           const auto translation =
               jf::NumberArray<3>(array[i], "cam_t_m2c", where);
-          try {
-            instance.pose = Pose::FromBop(rotation, translation);
-          } catch (const Error& e) {
-            throw Error(where + ": " + e.what());
-          }
+          instance.pose =
+              PoseFromBopFile(rotation, translation, "cam_R_m2c", where);
           instances.push_back(instance);
         }
         return instances;

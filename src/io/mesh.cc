@@ -7,7 +7,10 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "posesynth/core/error.h"
@@ -34,17 +37,66 @@ std::vector<Eigen::Vector3f> ComputeVertexNormals(const Mesh& mesh) {
   return normals;
 }
 
+// The element counts of a PLY header. assimp 5.2 loops forever on a header
+// without end_header, so the header is checked here first; the declared
+// vertex count also tells whether the vertex list was read whole.
+struct PlyHeader {
+  bool is_ply = false;
+  long num_vertices = -1;
+};
+
+PlyHeader ReadPlyHeader(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw Error(path + ": mesh file cannot be opened");
+  std::string line;
+  PlyHeader header;
+  std::getline(file, line);
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line != "ply") return header;  // another format
+  header.is_ply = true;
+  constexpr int kMaxHeaderLines = 10000;
+  for (int i = 0; i < kMaxHeaderLines && std::getline(file, line); ++i) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line == "end_header") return header;
+    std::istringstream words(line);
+    std::string keyword, name, count;
+    words >> keyword >> name >> count;
+    if (keyword != "element") continue;
+    size_t end = 0;
+    long value = -1;
+    try {
+      value = std::stol(count, &end);
+    } catch (const std::exception&) {
+      end = 0;
+    }
+    if (end == 0 || end != count.size() || value < 0) {
+      throw Error(path + ": PLY header: element '" + name + "' has count '" +
+                  count + "', expected a non-negative integer");
+    }
+    if (name == "vertex") header.num_vertices = value;
+  }
+  throw Error(path + ": PLY header has no end_header line");
+}
+
 }  // namespace
 
 Mesh ReadMesh(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) {
     throw Error(path + ": mesh file missing");
   }
+  const PlyHeader ply_header = ReadPlyHeader(path);
   Assimp::Importer importer;
-  // No aiProcess_JoinIdenticalVertices and no post-processing that splits
-  // or sorts meshes: the vertex list of a PLY stays the file's own.
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
+  // No post-processing that splits, sorts or merges: a PLY's vertex list
+  // stays the file's own (assimp's PLY reader shares vertices between
+  // faces). assimp's OBJ reader instead makes one vertex per face corner;
+  // joining identical corners restores the file's vertices (split only where
+  // a corner's normal or texture coordinate differs), in order of first use.
+  unsigned int flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (extension == ".obj") flags |= aiProcess_JoinIdenticalVertices;
+  const aiScene* scene = importer.ReadFile(path, flags);
   if (scene == nullptr) {
     throw Error(path + ": unreadable mesh (" +
                 std::string(importer.GetErrorString()) + ")");
@@ -78,6 +130,12 @@ Mesh ReadMesh(const std::string& path) {
                                   offset + static_cast<int>(face.mIndices[1]),
                                   offset + static_cast<int>(face.mIndices[2]));
     }
+  }
+  if (ply_header.is_ply &&
+      static_cast<long>(mesh.vertices_mm.size()) != ply_header.num_vertices) {
+    throw Error(path + ": read " + std::to_string(mesh.vertices_mm.size()) +
+                " vertices, the PLY header declares " +
+                std::to_string(ply_header.num_vertices) + " (truncated file?)");
   }
   if (mesh.triangles.empty()) {
     throw Error(path + ": mesh has no triangles");

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "bop_pose.h"
 #include "json_fields.h"
 #include "posesynth/core/error.h"
 
@@ -23,13 +24,9 @@ Pose DiscreteSymmetry(const json& value, const std::string& where) {
                 std::to_string(m[14]) + ", " + std::to_string(m[15]) +
                 "), expected (0, 0, 0, 1)");
   }
-  try {
-    return Pose::FromBop(
-        {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]},
-        {m[3], m[7], m[11]});
-  } catch (const Error& e) {
-    throw Error(where + ": 'symmetries_discrete': " + e.what());
-  }
+  return PoseFromBopFile(
+      {m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]},
+      {m[3], m[7], m[11]}, "symmetries_discrete", where);
 }
 
 ContinuousSymmetry ContinuousSymmetryOf(const json& value,

@@ -20,7 +20,10 @@ struct PoseEstimate {
   double time_s = -1.0;
 };
 
-// Throws posesynth::Error naming the file and the line at fault.
+// Reads a results CSV; the header line is optional, as in the BOP toolkit.
+// R is accepted when |R^T R - I| <= 1e-2 and replaced by the nearest
+// rotation. Throws posesynth::Error naming the file and the line at fault
+// ("results.csv:3: column 'R' has 8 values, expected 9").
 std::vector<PoseEstimate> ReadBopResults(const std::string& path);
 void WriteBopResults(const std::string& path,
                      const std::vector<PoseEstimate>& estimates);

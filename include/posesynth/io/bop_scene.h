@@ -13,7 +13,10 @@ namespace posesynth {
 // (https://github.com/thodan/bop_toolkit/blob/master/docs/bop_datasets_format.md).
 // Every reader throws posesynth::Error naming the file, the image id and the
 // key at fault: a missing key, an array of the wrong length, a value that is
-// not a number, a rotation with NaNs.
+// not a number, a rotation with NaNs. Instances are numbered from 0 in
+// messages, as gt_index in BOP's mask file names. A cam_R_m2c is accepted
+// when |R^T R - I| <= 1e-2 (LM-O's annotations deviate by up to 2e-3) and
+// replaced by the nearest rotation.
 
 // scene_gt.json: for each image id, the annotated object instances.
 struct GroundTruthInstance {

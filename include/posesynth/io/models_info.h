@@ -31,7 +31,10 @@ struct ModelInfo {
 
 using ModelsInfo = std::map<int, ModelInfo>;  // by obj_id
 
-// Throws posesynth::Error naming the file and the key at fault.
+// Throws posesynth::Error naming the file, the object and the key at fault.
+// diameter, min_* and size_* are required; symmetries optional. Rotations of
+// symmetries_discrete are replaced by the nearest rotation (|R^T R - I| <=
+// 1e-2 accepted), continuous axes normalised to unit length.
 ModelsInfo ReadModelsInfo(const std::string& path);
 void WriteModelsInfo(const std::string& path, const ModelsInfo& models_info);
 
