@@ -1,0 +1,124 @@
+// posesynth_eval: evaluates a BOP results CSV against a dataset in the BOP
+// layout with the paper's criterion (Krull et al. 2015, Sec. 4.1: ADD, or
+// ADD-S for symmetric objects, below 10% of the diameter; missing estimates
+// are wrong) and the BOP errors (ADD, ADD-S, MSSD, MSPD, rotation and
+// translation error). Prints percent correct per object, on average and by
+// occlusion (the paper's Fig. 5), and writes
+//   <out>/errors.csv                  one row per ground-truth instance
+//   <out>/summary.json                the table's numbers
+//   <out>/accuracy_vs_occlusion.png   the occlusion plot
+#include <gflags/gflags.h>
+
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "posesynth/core/error.h"
+#include "posesynth/eval/accuracy_plot.h"
+#include "posesynth/eval/evaluation.h"
+#include "posesynth/eval/evaluation_summary.h"
+#include "posesynth/io/bop_dataset.h"
+#include "posesynth/io/bop_results.h"
+
+DEFINE_string(dataset, "", "Root of a dataset in the BOP layout.");
+DEFINE_string(split, "test", "Split of the dataset to evaluate on.");
+DEFINE_string(results, "",
+              "BOP results CSV (scene_id,im_id,obj_id,score,R,t,time).");
+DEFINE_string(out, "", "Output directory (created if missing).");
+DEFINE_string(objects, "",
+              "Comma-separated obj_ids to evaluate; empty: every object of "
+              "the ground truth.");
+DEFINE_string(scene_ids, "",
+              "Comma-separated scene ids to evaluate; empty: every scene of "
+              "the split.");
+DEFINE_double(correct_fraction_of_diameter, 0.1,
+              "A pose is correct when ADD (ADD-S for symmetric objects) is "
+              "below this fraction of the object diameter (Krull et al. 2015, "
+              "Sec. 4.1: 0.1).");
+
+namespace {
+
+std::vector<int> ParseIdList(const std::string& flag_name,
+                             const std::string& text) {
+  std::vector<int> ids;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (item.empty()) continue;
+    size_t parsed = 0;
+    int id = 0;
+    try {
+      id = std::stoi(item, &parsed);
+    } catch (const std::exception&) {
+      parsed = 0;
+    }
+    if (parsed != item.size()) {
+      throw posesynth::Error("--" + flag_name + ": '" + item +
+                             "' is not an integer id");
+    }
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+int Run() {
+  if (FLAGS_dataset.empty() || FLAGS_results.empty() || FLAGS_out.empty()) {
+    throw posesynth::Error("--dataset, --results and --out are required");
+  }
+  if (!(FLAGS_correct_fraction_of_diameter > 0.0)) {
+    throw posesynth::Error("--correct_fraction_of_diameter must be positive");
+  }
+  posesynth::EvaluationOptions options;
+  options.split = FLAGS_split;
+  options.obj_ids = ParseIdList("objects", FLAGS_objects);
+  options.scene_ids = ParseIdList("scene_ids", FLAGS_scene_ids);
+  options.correct_fraction_of_diameter = FLAGS_correct_fraction_of_diameter;
+  options.show_progress = true;
+
+  const posesynth::BopDataset dataset(FLAGS_dataset);
+  const std::vector<posesynth::PoseEstimate> estimates =
+      posesynth::ReadBopResults(FLAGS_results);
+  std::cout << "Read " << estimates.size() << " estimates from "
+            << FLAGS_results << "\n";
+
+  const posesynth::Evaluation evaluation =
+      posesynth::EvaluatePoseEstimates(dataset, estimates, options);
+  const posesynth::EvaluationSummary summary = posesynth::Summarize(evaluation);
+
+  const std::string errors_path = FLAGS_out + "/errors.csv";
+  const std::string summary_path = FLAGS_out + "/summary.json";
+  const std::string plot_path = FLAGS_out + "/accuracy_vs_occlusion.png";
+  posesynth::WriteInstanceEvaluationsCsv(errors_path, evaluation.instances);
+  posesynth::WriteSummaryJson(summary_path, summary);
+  posesynth::WriteAccuracyVersusOcclusionPlot(plot_path, summary);
+
+  std::cout << "\n" << posesynth::FormatSummaryTable(summary) << "\n";
+  std::cout << "Wrote " << errors_path << "\n      " << summary_path
+            << "\n      " << plot_path << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gflags::SetUsageMessage(
+      "posesynth_eval --dataset=DIR --split=test --results=FILE.csv "
+      "--out=DIR [--objects=1,5] [--scene_ids=2]\n"
+      "Percent of correct poses (ADD / ADD-S < 10% of the diameter) per "
+      "object and by occlusion, with the BOP errors per instance.");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  // Deterministic: no random numbers, so no seed.
+  std::cout << "posesynth_eval --dataset=" << FLAGS_dataset
+            << " --split=" << FLAGS_split << " --results=" << FLAGS_results
+            << " --out=" << FLAGS_out << " --objects=" << FLAGS_objects
+            << " --scene_ids=" << FLAGS_scene_ids
+            << " --correct_fraction_of_diameter="
+            << FLAGS_correct_fraction_of_diameter << "\n";
+  try {
+    return Run();
+  } catch (const posesynth::Error& error) {
+    std::cerr << "posesynth_eval: " << error.what() << "\n";
+    return 1;
+  }
+}

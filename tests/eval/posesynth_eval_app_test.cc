@@ -1,0 +1,94 @@
+// End-to-end: the posesynth_eval program on the bundled LM-O frames.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "lmo_perturbed_results.h"
+
+namespace posesynth {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kApp = POSESYNTH_BINARY_DIR "/posesynth_eval";
+
+int RunApp(const std::string& arguments, const std::string& log) {
+  const int status =
+      std::system((kApp + " " + arguments + " >" + log + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+TEST(PosesynthEvalAppTest, PrintsTheTableAndWritesItsOutputs) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "eval_app";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string results = (dir / "results.csv").string();
+  WriteBopResults(results, PerturbedLmoEstimates());
+  const std::string out = (dir / "out").string();
+  const std::string log = (dir / "log.txt").string();
+  ASSERT_EQ(RunApp("--dataset=" + kLmoRoot + " --split=test --results=" +
+                       results + " --out=" + out + " --objects=1,5,6,10",
+                   log),
+            0)
+      << ReadText(log);
+  const std::string printed = ReadText(log);
+  EXPECT_NE(printed.find("mean over objects"), std::string::npos) << printed;
+  EXPECT_NE(printed.find("30-40%"), std::string::npos) << printed;
+
+  std::ifstream errors(out + "/errors.csv");
+  int lines = 0;
+  for (std::string line; std::getline(errors, line);) ++lines;
+  EXPECT_EQ(lines, 13);  // header + 12 instances
+
+  const nlohmann::json summary =
+      nlohmann::json::parse(std::ifstream(out + "/summary.json"));
+  EXPECT_DOUBLE_EQ(
+      summary.at("all_instances").at("percent_correct").get<double>(), 50.0);
+  const cv::Mat plot = cv::imread(out + "/accuracy_vs_occlusion.png");
+  EXPECT_EQ(plot.cols, 900);
+  EXPECT_EQ(plot.rows, 560);
+}
+
+TEST(PosesynthEvalAppTest, BadInputNamesTheFileAndExitsWithOne) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "eval_app_bad";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string log = (dir / "log.txt").string();
+  const std::string missing = (dir / "missing.csv").string();
+  EXPECT_EQ(RunApp("--dataset=" + kLmoRoot + " --results=" + missing +
+                       " --out=" + (dir / "out").string(),
+                   log),
+            1);
+  EXPECT_NE(ReadText(log).find(missing), std::string::npos) << ReadText(log);
+
+  const std::string broken = (dir / "broken.csv").string();
+  std::ofstream(broken) << "scene_id,im_id,obj_id,score,R,t,time\n2,8,1,x\n";
+  EXPECT_EQ(RunApp("--dataset=" + kLmoRoot + " --results=" + broken +
+                       " --out=" + (dir / "out").string(),
+                   log),
+            1);
+  EXPECT_NE(ReadText(log).find(broken), std::string::npos) << ReadText(log);
+
+  EXPECT_EQ(RunApp("--dataset=" + kLmoRoot + " --results=" + broken +
+                       " --out=" + (dir / "out").string() + " --objects=1,a",
+                   log),
+            1);
+  EXPECT_NE(ReadText(log).find("--objects"), std::string::npos)
+      << ReadText(log);
+}
+
+}  // namespace
+}  // namespace posesynth
