@@ -23,9 +23,9 @@ std::string Id6(int id) {
 
 // A scene folder's name: up to 9 digits.
 bool IsNumber(const std::string& name) {
-  return !name.empty() && name.size() <= 9 && std::all_of(name.begin(), name.end(), [](char c) {
-    return c >= '0' && c <= '9';
-  });
+  return !name.empty() && name.size() <= 9 &&
+         std::all_of(name.begin(), name.end(),
+                     [](char c) { return c >= '0' && c <= '9'; });
 }
 
 std::string SizeText(const cv::Mat& image) {
