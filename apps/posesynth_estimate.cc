@@ -34,6 +34,7 @@
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
 #include "posesynth/eval/overlay.h"
+#include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_results.h"
@@ -54,6 +55,9 @@ DEFINE_uint64(seed, 1, "random seed; frame k uses Rng(seed).Fork(k)");
 DEFINE_int32(shard, 0, "this process's block of the frame list");
 DEFINE_int32(num_shards, 1, "blocks the frame list is split into");
 DEFINE_int32(max_frames, 0, "use only the first N frames (0: all)");
+DEFINE_bool(report_accuracy, true,
+            "print percent correct (ADD/ADD-S < 10% of the diameter) per "
+            "object and by occlusion bin against the split's ground truth");
 
 namespace posesynth {
 namespace {
@@ -68,6 +72,8 @@ struct InstanceResult {
   PoseEstimate estimate;
   EstimateStats stats;
   double forest_s = 0.0;  // the frame's forest prediction
+  Pose truth;
+  double visib_fract = -1.0;  // from scene_gt_info, -1 when absent
 };
 
 std::vector<int> ParseIds(const std::string& text) {
@@ -155,7 +161,7 @@ int Run() {
             << gflags::CommandlineFlagsIntoString() << std::flush;
 
   std::vector<std::vector<InstanceResult>> results(end - begin);
-  std::vector<std::string> failures;
+  std::vector<std::pair<int, std::string>> failures;  // obj_id, why
   std::mutex failures_mutex;
   std::atomic<size_t> next(begin);
   ProgressBar progress(static_cast<int64_t>(end - begin), "estimating", "img");
@@ -182,7 +188,8 @@ int Run() {
       Rng rng = Rng(FLAGS_seed).Fork(k);
       std::vector<InstanceResult>& frame_results = results[k - begin];
       cv::Mat overlay;
-      for (const GroundTruthInstance& instance : frame.gt) {
+      for (size_t g = 0; g < frame.gt.size(); ++g) {
+        const GroundTruthInstance& instance = frame.gt[g];
         if (!wanted.count(instance.obj_id)) continue;
         const ObjectModel& model = models.at(instance.obj_id);
         Observation observation;
@@ -192,6 +199,10 @@ int Run() {
         observation.model = &model;
         InstanceResult result;
         result.forest_s = forest_s;
+        result.truth = instance.pose;
+        if (g < frame.gt_info.size()) {
+          result.visib_fract = frame.gt_info[g].visib_fract;
+        }
         try {
           const EstimateResult estimate = estimator.Estimate(observation, rng);
           result.stats = estimate.stats;
@@ -199,9 +210,10 @@ int Run() {
           result.estimate.score = -estimate.estimate.energy;
         } catch (const Error& error) {
           std::lock_guard<std::mutex> lock(failures_mutex);
-          failures.push_back("scene " + std::to_string(id.scene_id) +
-                             " image " + std::to_string(id.im_id) + ": " +
-                             error.what());
+          failures.emplace_back(
+              instance.obj_id, "scene " + std::to_string(id.scene_id) +
+                                   " image " + std::to_string(id.im_id) + ": " +
+                                   error.what());
           continue;
         }
         result.estimate.scene_id = id.scene_id;
@@ -285,8 +297,8 @@ int Run() {
 
   std::printf("\n%zu estimates written to %s (stage timings: %s.timing.csv)\n",
               estimates.size(), FLAGS_output.c_str(), FLAGS_output.c_str());
-  for (const std::string& failure : failures) {
-    std::printf("no estimate: %s\n", failure.c_str());
+  for (const auto& failure : failures) {
+    std::printf("no estimate: %s\n", failure.second.c_str());
   }
   std::printf("%-26s %10s %10s\n", "per estimate", "median", "p90");
   auto row = [](const char* name, const std::vector<double>& v, double scale) {
@@ -299,6 +311,46 @@ int Run() {
   row("refinement (ms)", refinement_s, 1e3);
   row("total (ms)", total_s, 1e3);
   row("energy evaluations", evaluations, 1.0);
+
+  if (FLAGS_report_accuracy) {
+    // Percent correct per object and per 10% occlusion bin (Krull et al.
+    // 2015, Sec. 4.1 and Fig. 5); an instance without estimate is wrong.
+    std::map<int, PoseErrors> errors;
+    for (int obj_id : obj_ids) {
+      errors.emplace(obj_id, PoseErrors(dataset.LoadEvalModel(obj_id)));
+    }
+    std::map<int, std::pair<int, int>> per_object, per_bin;  // correct, all
+    for (const std::vector<InstanceResult>& frame_results : results) {
+      for (const InstanceResult& r : frame_results) {
+        const bool correct =
+            errors.at(r.estimate.obj_id).IsCorrect(r.estimate.pose, r.truth);
+        per_object[r.estimate.obj_id].first += correct;
+        per_object[r.estimate.obj_id].second += 1;
+        if (r.visib_fract >= 0) {
+          const int bin =
+              std::min(9, static_cast<int>(10.0 * (1.0 - r.visib_fract)));
+          per_bin[bin].first += correct;
+          per_bin[bin].second += 1;
+        }
+      }
+    }
+    for (const auto& failure : failures) per_object[failure.first].second += 1;
+    int correct = 0, all = 0;
+    std::printf("\n%-10s %10s %10s\n", "object", "instances", "correct%");
+    for (const auto& [obj_id, counts] : per_object) {
+      std::printf("%-10d %10d %10.1f\n", obj_id, counts.second,
+                  100.0 * counts.first / std::max(1, counts.second));
+      correct += counts.first;
+      all += counts.second;
+    }
+    std::printf("%-10s %10d %10.1f\n", "all", all,
+                100.0 * correct / std::max(1, all));
+    std::printf("\n%-12s %10s %10s\n", "occlusion", "instances", "correct%");
+    for (const auto& [bin, counts] : per_bin) {
+      std::printf("%3d-%3d%%     %10d %10.1f\n", 10 * bin, 10 * bin + 10,
+                  counts.second, 100.0 * counts.first / counts.second);
+    }
+  }
   return 0;
 }
 
