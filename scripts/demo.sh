@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# The main job of posesynth on bundled data, from a fresh machine: installs
+# what is missing, builds, generates a small occluded LM-O-like test set and
+# a train set from the bundled LM-O models (data/lmo/models), trains a small
+# forest, estimates every pose with Brachmann et al. 2014's energy and inlier
+# refinement, evaluates, prints the per-object table and writes overlays
+# (ground truth green, estimate blue). Sizes: configs/demo.flags.
+#
+#   bash scripts/demo.sh            # output in demo_out/
+#   DEMO_OUT=/tmp/demo bash scripts/demo.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/build.sh
+bin="${POSESYNTH_BUILD_DIR:-build}"
+out="${DEMO_OUT:-demo_out}"
+flags=configs/demo.flags
+threads="$(nproc)"
+mkdir -p "${out}"
+export LP_NUM_THREADS=0
+
+echo "== 1/5 generating the train split (each LM-O object alone, 30 views)"
+"${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=train \
+  --synth_images_per_scene=30 --synth_output_dir="${out}/data"
+echo "== 2/5 generating the occluded test split"
+"${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
+  --synth_output_dir="${out}/data"
+echo "== 3/5 training the forest"
+"${bin}/posesynth_train_forest" --flagfile="${flags}" \
+  --forest_dataset="${out}/data" --forest_output="${out}/forest.bin"
+echo "== 4/5 estimating (energy brachmann, refinement inlier), per-object table"
+"${bin}/posesynth_estimate" --flagfile="${flags}" --dataset="${out}/data" \
+  --split=test --forest="${out}/forest.bin" --threads="${threads}" \
+  --output="${out}/results.csv" --overlays="${out}/overlays"
+echo "== 5/5 evaluating"
+# posesynth_estimate has printed percent correct per object and by occlusion
+# bin; posesynth_eval adds the BOP errors and writes the tables and plots.
+"${bin}/posesynth_eval" --flagfile="${flags}" --dataset="${out}/data" \
+  --split=test --results="${out}/results.csv" --output_dir="${out}/eval"
+echo "overlays: ${out}/overlays/ (e.g. ${out}/overlays/$(ls "${out}/overlays" | head -1))"
