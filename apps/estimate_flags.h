@@ -25,7 +25,7 @@ DEFINE_int32(inlier_max_steps, 100, "re-estimations per hypothesis");
 DEFINE_int32(inlier_min_inliers, 3, "stop below this many inliers");
 DEFINE_int32(inlier_window_px, 200, "mask window for the inlier search, px");
 // Energy.
-DEFINE_string(energy, "brachmann", "energy (brachmann, ...)");
+DEFINE_string(energy, "brachmann", "energy (brachmann, cnn)");
 DEFINE_double(brachmann_depth_weight, 1.0, "lambda_depth");
 DEFINE_double(brachmann_coordinate_weight, 1.0, "lambda_coord");
 DEFINE_double(brachmann_probability_weight, 1.0, "lambda_obj");
@@ -36,6 +36,8 @@ DEFINE_double(brachmann_min_probability, 0.01,
 DEFINE_int32(brachmann_window_px, 128, "rendered window, px a side at most");
 DEFINE_int32(energy_max_triangles, 10000,
              "meshes rendered inside energies are decimated to this");
+DEFINE_string(cnn_weights, "",
+              "energy cnn: weights file written by posesynth_train_cnn");
 
 namespace posesynth {
 
@@ -50,6 +52,8 @@ inline EnergyFactoryConfig EnergyConfigFromFlags() {
   b.min_probability = FLAGS_brachmann_min_probability;
   b.window_px = FLAGS_brachmann_window_px;
   b.max_triangles = FLAGS_energy_max_triangles;
+  config.cnn.weights_path = FLAGS_cnn_weights;
+  config.cnn.max_triangles = FLAGS_energy_max_triangles;
   return config;
 }
 
