@@ -9,7 +9,7 @@
 #      (posesynth_train_cnn, maximum likelihood, Sec. 3.4);
 #   4. estimate the test poses with the same forest and hypotheses, energy
 #      brachmann versus cnn (posesynth_estimate), and evaluate both per object
-#      and by occlusion bin (posesynth_evaluate).
+#      and by occlusion bin (posesynth_eval).
 # Sizes come from configs/small.flags (SCALE=small, CI-sized) or
 # configs/paper.flags (SCALE=paper). Output: ${OUT:-experiment}/.
 set -euo pipefail
@@ -20,7 +20,7 @@ out="${OUT:-experiment}"
 bin="${POSESYNTH_BUILD_DIR:-build}"
 mkdir -p "${out}"
 for program in posesynth_generate posesynth_train_forest posesynth_train_cnn \
-               posesynth_estimate posesynth_evaluate; do
+               posesynth_estimate posesynth_eval; do
   if [[ ! -x "${bin}/${program}" ]]; then
     echo "paper_experiment.sh: ${bin}/${program} missing; run scripts/build.sh" >&2
     exit 1
@@ -64,8 +64,8 @@ for energy in brachmann cnn; do
       --dataset="${out}/lmo" --split=test --forest="${out}/forest_lmo.bin" \
       --energy="${energy}" --cnn_weights="${out}/cnn/cnn_weights.pscnn" \
       --seed=1 --output="${out}/results_${energy}.csv"
-  "${bin}/posesynth_evaluate" --dataset="${out}/lmo" --split=test \
-      --results="${out}/results_${energy}.csv" \
-      --summary_json="${out}/summary_${energy}.json" | tee "${out}/table_${energy}.txt"
+  "${bin}/posesynth_eval" --dataset="${out}/lmo" --split=test \
+      --results="${out}/results_${energy}.csv" --out="${out}/eval_${energy}" \
+      | tee "${out}/table_${energy}.txt"
 done
 echo "paper_experiment.sh: done in $(( $(date +%s) - start )) s; tables in ${out}/table_*.txt"
