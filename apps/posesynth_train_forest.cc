@@ -153,7 +153,7 @@ int Run() {
     options.max_render_triangles = FLAGS_forest_max_render_triangles;
     options.num_threads = FLAGS_forest_num_threads;
     std::cout << "seed " << FLAGS_forest_seed << ", " << parameters.ToString()
-              << "\n";
+              << std::endl;
     const Rng rng(FLAGS_forest_seed);
     const TrainingSet training_set =
         BuildTrainingSet(dataset, options, rng.Fork(0));

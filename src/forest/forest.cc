@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -254,6 +255,10 @@ void Forest::Save(const std::string& path) const {
   const uint64_t checksum = Fnv1a64(w.buffer().data(), w.buffer().size());
   w.Put<uint64_t>(checksum);
 
+  const std::filesystem::path parent =
+      std::filesystem::path(path).parent_path();
+  std::error_code error;
+  if (!parent.empty()) std::filesystem::create_directories(parent, error);
   std::ofstream file(path, std::ios::binary | std::ios::trunc);
   if (!file) throw Error(path + ": cannot open the forest file for writing");
   file.write(w.buffer().data(),

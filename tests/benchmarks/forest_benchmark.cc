@@ -45,7 +45,7 @@ const BopDataset& Dataset() {
       config.distractor_roots = {POSESYNTH_TEST_DATA_DIR
                                  "/../../data/lm_extra"};
       config.max_render_triangles = 20000;
-      config.images_per_scene = 30;
+      config.images_per_scene = 12;
       GenerateTrainSplit(config, kRoot, Rng(1));
       config.num_scenes = 1;
       config.images_per_scene = 2;
@@ -67,34 +67,40 @@ const TrainingSet& Training() {
   return set;
 }
 
-// The paper's forest (ForestParameters' defaults), trained once.
-const Forest& PaperForest() {
-  static const Forest forest =
-      Forest::Train(Training(), ForestParameters(), 1, 0, false);
+// The paper's forest (ForestParameters' defaults), trained by the training
+// benchmark and reused by the prediction benchmark.
+std::unique_ptr<Forest>& PaperForest() {
+  static std::unique_ptr<Forest> forest;
   return forest;
 }
 
 void BM_TrainPaperForest(benchmark::State& state) {
   const TrainingSet& set = Training();
   const double before_mib = PeakResidentMiB();
-  double seconds = 0.0;
   for (auto _ : state) {
-    const Forest forest = Forest::Train(
-        set, ForestParameters(), 1, static_cast<int>(state.range(0)), false);
-    seconds = forest.training_statistics().seconds;
-    benchmark::DoNotOptimize(forest.trees().size());
+    PaperForest() = std::make_unique<Forest>(Forest::Train(
+        set, ForestParameters(), 1, static_cast<int>(state.range(0)), false));
   }
   const double million = set.pixels.size() / 1e6;
   state.counters["pixels"] = static_cast<double>(set.pixels.size());
-  state.counters["s_per_Mpx"] = seconds / million;
+  state.counters["s_per_Mpx"] =
+      PaperForest()->training_statistics().seconds / million;
   state.counters["peak_MiB"] = PeakResidentMiB();
   state.counters["train_MiB_per_Mpx"] =
       (PeakResidentMiB() - before_mib) / million;
+  state.counters["leaves_tree0"] =
+      PaperForest()->training_statistics().trees[0].num_leaves;
+  state.counters["max_depth_tree0"] =
+      PaperForest()->training_statistics().trees[0].max_leaf_depth;
 }
 BENCHMARK(BM_TrainPaperForest)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
 
 void BM_Predict640x480(benchmark::State& state) {
-  const Forest& forest = PaperForest();
+  if (!PaperForest()) {
+    PaperForest() = std::make_unique<Forest>(
+        Forest::Train(Training(), ForestParameters(), 1, 0, false));
+  }
+  const Forest& forest = *PaperForest();
   const int scene_id = Dataset().SceneIds("test").front();
   const Frame frame = Dataset().LoadFrame(
       "test", scene_id, Dataset().ImageIds("test", scene_id).front());

@@ -53,7 +53,8 @@ class Forest {
   // Binary file: magic "PSFOREST", format version, a header with the
   // objects (id, box), the parameters, the training seed and the number of
   // training pixels, the trees, and an FNV-1a 64-bit checksum of everything
-  // before it. Save throws when the file cannot be written; Load throws
+  // before it. Save creates missing parent directories and throws when the
+  // file cannot be written; Load throws
   // posesynth::Error naming the file when it is missing, foreign, of
   // another version, truncated, corrupt or inconsistent.
   void Save(const std::string& path) const;
