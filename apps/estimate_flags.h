@@ -11,7 +11,7 @@
 
 // Hypotheses (Brachmann et al. 2014, Sec. 3.3).
 DEFINE_int32(num_hypotheses, 210, "RANSAC hypotheses kept");
-DEFINE_int64(hypothesis_max_attempts, 21000, "pixel triplets drawn at most");
+DEFINE_int64(hypothesis_max_attempts, 210000, "pixel triplets drawn at most");
 DEFINE_double(hypothesis_max_residual_diameters, 0.05,
               "keep a hypothesis when its 3 pairs agree within this many "
               "diameters");

@@ -13,7 +13,7 @@ namespace posesynth {
 // the paper and configs/paper.flags.
 struct HypothesisConfig {
   int num_hypotheses = 210;      // hypotheses kept
-  int64_t max_attempts = 21000;  // triplets drawn at most
+  int64_t max_attempts = 210000;  // triplets drawn at most
   // A hypothesis is kept when every pair of its triplet agrees:
   //   |H X_i - Y_i| <= max_residual_diameters * diameter_mm.
   double max_residual_diameters = 0.05;

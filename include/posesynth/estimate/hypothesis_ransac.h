@@ -24,7 +24,7 @@ namespace posesynth {
 // (that attempt counts).
 struct HypothesisRansacOptions {
   int num_hypotheses = 210;
-  int64_t max_attempts = 21000;
+  int64_t max_attempts = 210000;
   double max_residual = 0.0;
 };
 
