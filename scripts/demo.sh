@@ -34,6 +34,6 @@ echo "== 4/5 estimating (energy brachmann, refinement inlier), per-object table"
 echo "== 5/5 evaluating"
 # posesynth_estimate has printed percent correct per object and by occlusion
 # bin; posesynth_eval adds the BOP errors and writes the tables and plots.
-"${bin}/posesynth_eval" --flagfile="${flags}" --dataset="${out}/data" \
-  --split=test --results="${out}/results.csv" --output_dir="${out}/eval"
+"${bin}/posesynth_eval" --dataset="${out}/data" --split=test \
+  --results="${out}/results.csv" --out="${out}/eval"
 echo "overlays: ${out}/overlays/ (e.g. ${out}/overlays/$(ls "${out}/overlays" | head -1))"
