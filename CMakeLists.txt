@@ -90,11 +90,14 @@ target_link_libraries(posesynth INTERFACE ${POSESYNTH_MODULES})
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cc)
 set(POSESYNTH_APPS)
 foreach(source ${app_sources})
+  # The target is app_<name> (posesynth_eval is also a library's name); the
+  # program keeps its name.
   get_filename_component(app ${source} NAME_WE)
-  add_executable(${app} ${source})
-  target_compile_options(${app} PRIVATE ${POSESYNTH_WARNINGS})
-  target_link_libraries(${app} PRIVATE posesynth gflags)
-  list(APPEND POSESYNTH_APPS ${app})
+  add_executable(app_${app} ${source})
+  set_target_properties(app_${app} PROPERTIES OUTPUT_NAME ${app})
+  target_compile_options(app_${app} PRIVATE ${POSESYNTH_WARNINGS})
+  target_link_libraries(app_${app} PRIVATE posesynth gflags)
+  list(APPEND POSESYNTH_APPS app_${app})
 endforeach()
 
 if(POSESYNTH_BUILD_TESTS)

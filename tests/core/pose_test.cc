@@ -41,6 +41,15 @@ TEST(PoseTest, RejectsNanAndNonRotations) {
   EXPECT_THROW(Pose::FromBop({-1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}), Error);
 }
 
+TEST(PoseTest, FromBopReorthonormalisesAnnotationRoundOff) {
+  // LM-O scene 2, image 8, object 8: |R^T R - I| = 1.9e-3 in the file.
+  const Pose pose = Pose::FromBop(
+      {0.998, 0.002, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0}, {0, 0, 500});
+  const Eigen::Matrix3d& R = pose.rotation();
+  EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+}
+
 TEST(PoseTest, RotationAngleBetween) {
   const Pose a = Pose::FromBop({1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0});
   const Pose b = Pose::FromBop({0, -1, 0, 1, 0, 0, 0, 0, 1}, {0, 0, 0});

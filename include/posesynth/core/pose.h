@@ -14,8 +14,9 @@ class Pose {
   // det R < 0) or anything is not finite.
   Pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation_mm);
 
-  // BOP's cam_R_m2c (row-major 3x3) and cam_t_m2c (mm). Re-orthonormalises R
-  // (BOP stores 8 digits) and throws on NaN or on a matrix that is no rotation.
+  // BOP's cam_R_m2c (row-major 3x3) and cam_t_m2c (mm). Accepts |R^T R - I|
+  // up to 1e-2 (real annotations deviate by up to 2e-3) and re-orthonormalises
+  // R; throws on NaN or on a matrix that is no rotation.
   static Pose FromBop(const std::array<double, 9>& cam_R_m2c,
                       const std::array<double, 3>& cam_t_m2c_mm);
   std::array<double, 9> BopRotation() const;  // row-major
