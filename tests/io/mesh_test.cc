@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -240,6 +241,27 @@ TEST(MeshTest, DecimateKeepsAttributesOfKeptVertices) {
   EXPECT_EQ(same.vertices_mm.size(), mesh.vertices_mm.size());
   EXPECT_EQ(same.triangles, mesh.triangles);
   EXPECT_THROW(Decimate(mesh, 0), Error);
+}
+
+TEST(MeshTest, DecimateReachesTheBoundOnNonManifoldMeshes) {
+  // 50 triangles sharing one edge: edge collapses cannot remove any, the
+  // vertex-clustering fallback must still meet the bound.
+  Mesh book;
+  book.vertices_mm = {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0, 0, 10)};
+  for (int i = 0; i < 50; ++i) {
+    const float angle = 2.0f * static_cast<float>(M_PI) * i / 50.0f;
+    book.vertices_mm.emplace_back(10 * std::cos(angle), 10 * std::sin(angle),
+                                  5);
+    book.triangles.emplace_back(0, 1, 2 + i);
+  }
+  const Mesh small = Decimate(book, 3);
+  EXPECT_LE(small.num_triangles(), 3);
+  for (const Eigen::Vector3i& t : small.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LT(t[k], static_cast<int>(small.vertices_mm.size()));
+    }
+  }
+  EXPECT_LE(small.vertices_mm.size(), 3u * small.triangles.size());
 }
 
 TEST(MeshTest, BadFilesNameTheFile) {
