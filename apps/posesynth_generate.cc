@@ -41,7 +41,7 @@ DEFINE_double(synth_depth_scale, 0.1, "stored uint16 * depth_scale = mm");
 DEFINE_int32(synth_max_render_triangles, 0,
              "decimate meshes for rendering to at most this (0: full meshes)");
 DEFINE_int32(synth_num_primitives, 12, "random boxes and cylinders");
-DEFINE_int32(synth_distractors_per_scene, 5,
+DEFINE_int32(synth_distractors_per_scene, 8,
              "test split: distractors per scene");
 DEFINE_int32(synth_targets_per_scene, -1,
              "test split: targets per scene (-1: all of them)");
@@ -49,8 +49,8 @@ DEFINE_double(synth_min_distance_mm, 400.0, "train: nearest camera distance");
 DEFINE_double(synth_max_distance_mm, 1500.0, "train: farthest camera distance");
 DEFINE_double(synth_min_camera_distance_mm, 500.0, "test: nearest camera");
 DEFINE_double(synth_max_camera_distance_mm, 1500.0, "test: farthest camera");
-DEFINE_double(synth_min_elevation_deg, 25.0, "test: lowest camera elevation");
-DEFINE_double(synth_max_elevation_deg, 80.0, "test: highest camera elevation");
+DEFINE_double(synth_min_elevation_deg, 15.0, "test: lowest camera elevation");
+DEFINE_double(synth_max_elevation_deg, 70.0, "test: highest camera elevation");
 DEFINE_uint64(synth_seed, 1,
               "random seed; the output depends only on it and "
               "the flags");

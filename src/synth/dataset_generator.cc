@@ -21,6 +21,7 @@
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/random_rotation.h"
+#include "posesynth/core/se3.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_scene.h"
 #include "posesynth/io/image_io.h"
@@ -41,6 +42,7 @@ constexpr uint16_t kBackgroundLabel = 65535;  // planes: never an instance
 constexpr float kPlaneSizeMm = 4000.0f;
 constexpr int kPlaneCells = 128;
 constexpr double kDegToRad = M_PI / 180.0;
+constexpr double kUprightStartProbability = 0.7;
 
 // A mesh the generator can place, with what placing it needs.
 struct SceneMesh {
@@ -258,17 +260,41 @@ std::vector<cv::Point2f> Footprint(const Mesh& mesh, const Pose& pose) {
   return hull;
 }
 
+// Whether two convex polygons come closer than margin_mm: by the separating
+// axis theorem they are apart iff, along the normal of some edge of either,
+// their projections leave a gap of at least the margin.
 bool Overlaps(const std::vector<cv::Point2f>& a,
-              const std::vector<cv::Point2f>& b) {
-  std::vector<cv::Point2f> intersection;
-  return cv::intersectConvexConvex(a, b, intersection, true) > 0.0f;
+              const std::vector<cv::Point2f>& b, double margin_mm = 2.0) {
+  for (const std::vector<cv::Point2f>* polygon : {&a, &b}) {
+    const size_t n = polygon->size();
+    for (size_t i = 0; i < n; ++i) {
+      const cv::Point2f e = (*polygon)[(i + 1) % n] - (*polygon)[i];
+      const double length = std::hypot(e.x, e.y);
+      if (length < 1e-9) continue;
+      const double nx = -e.y / length, ny = e.x / length;
+      double a_min = 1e30, a_max = -1e30, b_min = 1e30, b_max = -1e30;
+      for (const cv::Point2f& p : a) {
+        a_min = std::min(a_min, nx * p.x + ny * p.y);
+        a_max = std::max(a_max, nx * p.x + ny * p.y);
+      }
+      for (const cv::Point2f& p : b) {
+        b_min = std::min(b_min, nx * p.x + ny * p.y);
+        b_max = std::max(b_max, nx * p.x + ny * p.y);
+      }
+      if (a_max + margin_mm <= b_min || b_max + margin_mm <= a_min) {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 // Targets and distractors in stable resting poses (RestingRotation from a
 // random rotation, random yaw), sitting on the plane, with footprints
 // (convex hulls of the projections onto the table) that do not overlap, so
 // no two objects interpenetrate. The footprints fill a fraction
-// 0.08 + 0.32 occlusion_level of their disc: denser tables occlude more.
+// 0.15 + 0.45 occlusion_level (at most 0.7) of their disc: denser tables
+// occlude more.
 TableScene ArrangeTable(const GeneratorConfig& config,
                         const MeshLibrary& library, Rng& rng) {
   const TestSplitConfig& test = config.test;
@@ -293,10 +319,17 @@ TableScene ArrangeTable(const GeneratorConfig& config,
   double total_area = 0.0;
   for (int index : chosen) {
     const SceneMesh& m = library.meshes[index];
+    // BOP models are scanned standing on a turntable (z up): most objects
+    // start near upright, the others anywhere, then topple to rest.
+    Eigen::Matrix3d start = RandomRotation(rng);
+    if (rng.Uniform() < kUprightStartProbability) {
+      start = SO3Exp(
+          Eigen::Vector3d(rng.Gaussian(0, 0.15), rng.Gaussian(0, 0.15), 0.0));
+    }
     const Eigen::Matrix3d resting =
         Eigen::AngleAxisd(rng.Uniform(0, 2 * M_PI), Eigen::Vector3d::UnitZ())
             .toRotationMatrix() *
-        RestingRotation(m.mesh, m.center_of_mass, RandomRotation(rng));
+        RestingRotation(m.mesh, m.center_of_mass, start);
     double z_min = std::numeric_limits<double>::infinity();
     for (const Eigen::Vector3f& v : m.mesh.vertices_mm) {
       z_min = std::min(z_min, (resting * v.cast<double>()).z());
@@ -316,14 +349,14 @@ TableScene ArrangeTable(const GeneratorConfig& config,
   }
 
   const double density =
-      std::clamp(0.08 + 0.32 * test.occlusion_level, 0.03, 0.7);
+      std::clamp(0.15 + 0.45 * test.occlusion_level, 0.05, 0.7);
   TableScene scene;
   scene.num_targets = num_targets;
   scene.radius_mm = std::sqrt(total_area / (M_PI * density));
   std::vector<std::vector<cv::Point2f>> placed;
   for (size_t i = 0; i < chosen.size(); ++i) {
     for (int attempt = 0;; ++attempt) {
-      if (attempt > 0 && attempt % 50 == 0) scene.radius_mm *= 1.1;
+      if (attempt > 0 && attempt % 400 == 0) scene.radius_mm *= 1.05;
       const double r = scene.radius_mm * std::sqrt(rng.Uniform());
       const double phi = rng.Uniform(0, 2 * M_PI);
       const cv::Point2f offset(static_cast<float>(r * std::cos(phi)),
@@ -354,7 +387,8 @@ TableScene ArrangeTable(const GeneratorConfig& config,
 }
 
 // Test image: a camera above the table looking at its centre (jittered),
-// far enough for the disc of objects to fit the narrower field of view.
+// far enough for the central 70% of the disc of objects to fit the
+// narrower field of view (objects at the rim may be cut by the border).
 ImagePlan PlanTestImage(const GeneratorConfig& config, const TableScene& scene,
                         Rng& rng) {
   const TestSplitConfig& test = config.test;
@@ -362,12 +396,19 @@ ImagePlan PlanTestImage(const GeneratorConfig& config, const TableScene& scene,
   const double half_fov =
       std::min(std::atan(camera.width() / (2 * camera.fx())),
                std::atan(camera.height() / (2 * camera.fy())));
-  const double fit_mm = scene.radius_mm / std::tan(half_fov);
+  const double fit_mm = 0.7 * scene.radius_mm / std::tan(half_fov);
   const double distance = std::max(
       fit_mm,
       rng.Uniform(test.min_camera_distance_mm, test.max_camera_distance_mm));
+  // Lower cameras see objects behind one another: the occlusion level
+  // shrinks the elevation range towards its minimum,
+  //   max' = min + (max - min) / (1 + occlusion_level).
+  const double max_elevation_deg =
+      test.min_elevation_deg +
+      (test.max_elevation_deg - test.min_elevation_deg) /
+          (1.0 + std::max(0.0, test.occlusion_level));
   const double elevation =
-      SampleElevation(test.min_elevation_deg, test.max_elevation_deg, rng);
+      SampleElevation(test.min_elevation_deg, max_elevation_deg, rng);
   const Eigen::Vector3d target(rng.Gaussian(0, 0.15 * scene.radius_mm),
                                rng.Gaussian(0, 0.15 * scene.radius_mm),
                                rng.Uniform(0, 50));

@@ -198,11 +198,11 @@ Mesh MakeRandomPrimitive(Rng& rng) {
   const Eigen::Vector3f color = RandomColor(rng);
   if (rng.Uniform() < 0.5) {
     const Eigen::Vector3f size(rng.Uniform(30, 160), rng.Uniform(30, 160),
-                               rng.Uniform(30, 160));
+                               rng.Uniform(30, 250));
     return MakeBox(size, color, rng);
   }
   const float radius = static_cast<float>(rng.Uniform(15, 60));
-  const float height = static_cast<float>(rng.Uniform(30, 180));
+  const float height = static_cast<float>(rng.Uniform(30, 250));
   return MakeCylinder(radius, height, color, rng);
 }
 

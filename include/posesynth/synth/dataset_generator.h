@@ -38,11 +38,11 @@ struct TrainSplitConfig {
 // in stable poses, seen from above, occluding one another (like LM-O).
 struct TestSplitConfig {
   int targets_per_scene = -1;             // -1: every target object, once
-  int distractors_per_scene = 5;          // other models, boxes, cylinders
+  int distractors_per_scene = 8;          // other models, boxes, cylinders
   double min_camera_distance_mm = 500.0;  // to the look-at point
   double max_camera_distance_mm = 1500.0;
-  double min_elevation_deg = 25.0;  // of the camera above the table
-  double max_elevation_deg = 80.0;
+  double min_elevation_deg = 15.0;  // of the camera above the table
+  double max_elevation_deg = 70.0;
   // 0: objects spread out, little occlusion; 1: about LM-O's distribution
   // of visible fraction; larger: denser tables and lower cameras.
   double occlusion_level = 1.0;

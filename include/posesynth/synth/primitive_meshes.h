@@ -26,8 +26,8 @@ Mesh MakeCylinder(float radius_mm, float height_mm,
 // multi-scale value noise, checkers or stripes in random colours.
 Mesh MakeTexturedPlane(float size_mm, int cells, Rng& rng);
 
-// A random box (edges 30-160 mm) or cylinder (radius 15-60 mm, height
-// 30-180 mm) in a random colour.
+// A random box (edges 30-160 mm, height 30-250 mm) or cylinder (radius
+// 15-60 mm, height 30-250 mm) in a random colour.
 Mesh MakeRandomPrimitive(Rng& rng);
 
 }  // namespace posesynth
