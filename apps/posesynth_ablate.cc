@@ -183,8 +183,8 @@ int Run() {
   for (size_t f = 1; f < frames.size(); ++f)
     first_instance[f] = first_instance[f - 1] + frames[f - 1].size();
 
-  ProgressBar progress(num_instances, "ablating refinement schemes",
-                       "instances");
+  auto progress = std::make_unique<ProgressBar>(
+      num_instances, "ablating refinement schemes", "instances");
   std::atomic<size_t> next_frame{0};
   std::mutex error_mutex;
   std::string worker_error;
@@ -254,7 +254,7 @@ int Run() {
             record.energy_evaluations = stats.energy_evaluations;
             records[number].push_back(record);
           }
-          progress.Advance();
+          progress->Advance();
         }
       }
     } catch (const std::exception& e) {
@@ -266,6 +266,7 @@ int Run() {
   std::vector<std::thread> threads;
   for (int t = 0; t < FLAGS_ablate_threads; ++t) threads.emplace_back(worker);
   for (std::thread& thread : threads) thread.join();
+  progress.reset();  // its last line before the table
   if (!worker_error.empty()) throw Error(worker_error);
 
   std::vector<AblationRecord> all;
