@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "app_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
@@ -305,7 +306,7 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage(
       "runs every refinement scheme on the same hypotheses and prints the "
       "ablation table (see the file's header)");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  posesynth::ParseAppFlags(&argc, &argv);
   try {
     return posesynth::Run();
   } catch (const posesynth::Error& error) {

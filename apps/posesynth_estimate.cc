@@ -29,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "app_flags.h"
 #include "estimate_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
@@ -363,8 +364,7 @@ int main(int argc, char** argv) {
       "[--energy=brachmann] [--refinement=inlier] [--output=results.csv]");
   // The flagfiles of configs/ hold every app's section: flags of other
   // apps are not errors.
-  gflags::AllowCommandLineReparsing();
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  posesynth::ParseAppFlags(&argc, &argv);
   try {
     return posesynth::Run();
   } catch (const posesynth::Error& error) {

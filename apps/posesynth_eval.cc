@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "app_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/eval/accuracy_plot.h"
 #include "posesynth/eval/evaluation.h"
@@ -107,7 +108,7 @@ int main(int argc, char** argv) {
       "--out=DIR [--objects=1,5] [--scene_ids=2]\n"
       "Percent of correct poses (ADD / ADD-S < 10% of the diameter) per "
       "object and by occlusion, with the BOP errors per instance.");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  posesynth::ParseAppFlags(&argc, &argv);
   // Deterministic: no random numbers, so no seed.
   std::cout << "posesynth_eval --dataset=" << FLAGS_dataset
             << " --split=" << FLAGS_split << " --results=" << FLAGS_results

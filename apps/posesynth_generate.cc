@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "app_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/synth/dataset_generator.h"
 
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage(
       "Writes a synthetic BOP dataset: --synth_split=train (each object alone "
       "over clutter) or test (cluttered, occluded table scenes).");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  posesynth::ParseAppFlags(&argc, &argv);
   try {
     if (FLAGS_synth_output_dir.empty()) {
       throw posesynth::Error("--synth_output_dir is required");

@@ -19,6 +19,7 @@
 #include <map>
 #include <memory>
 
+#include "app_flags.h"
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
@@ -244,8 +245,7 @@ int main(int argc, char** argv) {
       "Trains the CNN energy of Krull et al. 2015 by maximum likelihood.");
   // The flagfiles of configs/ hold every app's section: flags of other
   // apps are not errors.
-  gflags::AllowCommandLineReparsing();
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  posesynth::ParseAppFlags(&argc, &argv);
   try {
     return posesynth::Run();
   } catch (const posesynth::Error& error) {

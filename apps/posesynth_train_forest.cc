@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "app_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_evaluation.h"
@@ -233,7 +234,7 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage(
       "trains the object-coordinate forest of Brachmann et al. 2014 on a BOP "
       "train split and evaluates it on a held-out split");
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  posesynth::ParseAppFlags(&argc, &argv);
   try {
     return posesynth::Run();
   } catch (const posesynth::Error& error) {

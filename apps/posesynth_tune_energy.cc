@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "app_flags.h"
 #include "estimate_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
@@ -213,8 +214,7 @@ int main(int argc, char** argv) {
       "posesynth_tune_energy --dataset=ROOT --forest=FILE [--split=test]");
   // The flagfiles of configs/ hold every app's section: flags of other
   // apps are not errors.
-  gflags::AllowCommandLineReparsing();
-  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  posesynth::ParseAppFlags(&argc, &argv);
   try {
     return posesynth::Run();
   } catch (const posesynth::Error& error) {

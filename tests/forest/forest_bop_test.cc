@@ -41,8 +41,8 @@ class ForestBopTest : public ::testing::Test {
     config.train.max_inplane_deg = 30.0;
     config.images_per_scene = 40;
     GenerateTrainSplit(config, *root_, Rng(1));
-    config.num_scenes = 2;
-    config.images_per_scene = 2;
+    config.num_scenes = 3;
+    config.images_per_scene = 3;
     config.test.distractors_per_scene = 2;
     config.test.min_camera_distance_mm = 500.0;
     config.test.max_camera_distance_mm = 800.0;
@@ -53,7 +53,9 @@ class ForestBopTest : public ::testing::Test {
     TrainingDataOptions options;
     options.obj_ids = kObjIds;
     options.object_pixels_per_image = 400;
-    options.background_pixels_per_image = 400;
+    // Three background pixels per object pixel: test scenes are mostly
+    // background, and a balanced sample over-predicts the object there.
+    options.background_pixels_per_image = 1200;
     options.max_render_triangles = 3000;
     options.num_threads = 2;
     options.show_progress = false;

@@ -1,0 +1,81 @@
+#pragma once
+
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace posesynth {
+
+// Parses the command line as gflags::ParseCommandLineFlags does, with one
+// difference: a --flagfile may hold flags of other posesynth programs.
+// configs/paper.flags and configs/small.flags keep the settings of every
+// program in one file per scale, so each program takes from them the flags it
+// defines and skips the rest (and says how many). Flags given directly on the
+// command line are checked as usual: a misspelt one is an error.
+inline void ParseAppFlags(int* argc, char*** argv) {
+  static std::vector<std::string> storage;
+  int skipped = 0;
+  std::vector<std::string> files;
+  // Expands one flagfile (and those it names) into known flags.
+  const auto expand = [&](const std::string& path, auto& self) -> void {
+    std::ifstream in(path);
+    if (!in) {
+      std::fprintf(stderr, "error: cannot read flagfile %s\n", path.c_str());
+      std::exit(1);
+    }
+    files.push_back(path);
+    std::string line;
+    while (std::getline(in, line)) {
+      const size_t begin = line.find_first_not_of(" \t");
+      if (begin == std::string::npos || line[begin] != '-') continue;
+      line = line.substr(begin, line.find_last_not_of(" \t\r") + 1 - begin);
+      std::string name = line.substr(line.find_first_not_of('-'));
+      name = name.substr(0, name.find('='));
+      if (name == "flagfile") {
+        self(line.substr(line.find('=') + 1), self);
+        continue;
+      }
+      gflags::CommandLineFlagInfo info;
+      const bool known =
+          gflags::GetCommandLineFlagInfo(name.c_str(), &info) ||
+          (name.rfind("no", 0) == 0 &&
+           gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info));
+      if (known) {
+        storage.push_back(line);
+      } else {
+        ++skipped;
+      }
+    }
+  };
+  storage.push_back((*argv)[0]);
+  for (int i = 1; i < *argc; ++i) {
+    const std::string arg = (*argv)[i];
+    const std::string::size_type dashes = arg.find_first_not_of('-');
+    if (dashes != std::string::npos && dashes > 0 &&
+        arg.compare(dashes, 9, "flagfile=") == 0) {
+      expand(arg.substr(dashes + 9), expand);
+    } else {
+      storage.push_back(arg);
+    }
+  }
+  static std::vector<char*> pointers;
+  for (std::string& s : storage) pointers.push_back(s.data());
+  pointers.push_back(nullptr);
+  int new_argc = static_cast<int>(storage.size());
+  char** new_argv = pointers.data();
+  gflags::ParseCommandLineFlags(&new_argc, &new_argv, true);
+  if (skipped > 0) {
+    std::fprintf(stderr, "flags: %d flags of other programs in", skipped);
+    for (const std::string& file : files)
+      std::fprintf(stderr, " %s", file.c_str());
+    std::fprintf(stderr, " skipped\n");
+  }
+  *argc = new_argc;
+  *argv = new_argv;
+}
+
+}  // namespace posesynth
