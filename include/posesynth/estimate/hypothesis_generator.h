@@ -12,7 +12,7 @@ namespace posesynth {
 // The hypothesis stage of Brachmann et al. 2014 (Sec. 3.3), defaults as in
 // the paper and configs/paper.flags.
 struct HypothesisConfig {
-  int num_hypotheses = 210;      // hypotheses kept
+  int num_hypotheses = 210;       // hypotheses kept
   int64_t max_attempts = 210000;  // triplets drawn at most
   // A hypothesis is kept when every pair of its triplet agrees:
   //   |H X_i - Y_i| <= max_residual_diameters * diameter_mm.
