@@ -26,6 +26,10 @@ foreach(dir ${test_dirs})
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()
 
+if(TARGET posesynth_estimate_tests AND TARGET app_posesynth_ablate)
+  add_dependencies(posesynth_estimate_tests app_posesynth_ablate)
+endif()
+
 if(POSESYNTH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB benchmark_sources CONFIGURE_DEPENDS
