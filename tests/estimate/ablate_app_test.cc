@@ -104,7 +104,7 @@ class AblateAppTest : public ::testing::Test {
     config.train.min_elevation_deg = 20.0;
     config.train.max_elevation_deg = 85.0;
     config.train.max_inplane_deg = 30.0;
-    config.images_per_scene = 20;
+    config.images_per_scene = 40;
     GenerateTrainSplit(config, root, Rng(1));
     config.num_scenes = 1;
     config.images_per_scene = 2;
@@ -124,10 +124,10 @@ class AblateAppTest : public ::testing::Test {
     options.show_progress = false;
     const TrainingSet training_set = BuildTrainingSet(dataset, options, Rng(3));
     ForestParameters parameters;
-    parameters.num_trees = 2;
-    parameters.max_depth = 12;
+    parameters.num_trees = 3;
+    parameters.max_depth = 16;
     parameters.min_samples_per_node = 10;
-    parameters.features_per_node = 50;
+    parameters.features_per_node = 100;
     // 5 px*m at the 160x120 image's focal length spans about the paper's
     // 20 px*m at 572 px.
     parameters.max_offset_pxm = 5.0;
@@ -145,7 +145,7 @@ class AblateAppTest : public ::testing::Test {
 
   static std::string Flags() {
     return "--ablate_dataset=" + *dir_ + "/dataset --ablate_forest=" + *dir_ +
-           "/forest.bin --ablate_energy=brachmann --ablate_num_hypotheses=16"
+           "/forest.bin --ablate_energy=brachmann --ablate_num_hypotheses=64"
            " --ablate_threads=2 --ablate_seed=7 --ceres_max_iterations=3"
            " --ceres_max_energy_evaluations=40 --ceres_num_starts=2"
            " --anneal_num_chains=2 --anneal_steps=10";
@@ -180,6 +180,19 @@ TEST_F(AblateAppTest, RunsEverySchemeAndItsFailureCountsAddUp) {
       ++wrong_of[row.scheme];
       if (row.truth_energy < row.estimate_energy)
         ++optimiser_failures_of[row.scheme];
+    }
+  }
+
+  // The records come instance by instance, in the order of the schemes. On
+  // the same hypotheses no scheme ends above the best hypothesis, which is
+  // the estimate of "none" (refinement_scheme.h).
+  ASSERT_EQ(schemes.front(), "none");
+  for (size_t i = 0; i < instances.size(); i += schemes.size()) {
+    const double best_hypothesis_energy = instances[i].estimate_energy;
+    for (size_t s = 0; s < schemes.size(); ++s) {
+      EXPECT_EQ(instances[i + s].scheme, schemes[s]) << "record " << i + s;
+      EXPECT_LE(instances[i + s].estimate_energy, best_hypothesis_energy + 1e-8)
+          << "record " << i + s;
     }
   }
 
