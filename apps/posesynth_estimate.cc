@@ -31,6 +31,7 @@
 
 #include "app_flags.h"
 #include "estimate_flags.h"
+#include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
@@ -362,10 +363,14 @@ int main(int argc, char** argv) {
   gflags::SetUsageMessage(
       "posesynth_estimate --dataset=ROOT --forest=FILE [--split=test] "
       "[--energy=brachmann] [--refinement=inlier] [--output=results.csv]");
-  // The flagfiles of configs/ hold every app's section: flags of other
-  // apps are not errors.
   posesynth::ParseAppFlags(&argc, &argv);
   try {
+    if (FLAGS_energy == "cnn") {
+      // Frames run in parallel, each network with its share of the cores.
+      const int cores = static_cast<int>(std::thread::hardware_concurrency());
+      posesynth::ConfigureAllocatorForTorch(
+          std::max(1, cores / std::max(1, FLAGS_threads)));
+    }
     return posesynth::Run();
   } catch (const posesynth::Error& error) {
     std::fprintf(stderr, "posesynth_estimate: %s\n", error.what());
