@@ -39,6 +39,21 @@ DEFINE_int32(energy_max_triangles, 10000,
 DEFINE_string(cnn_weights, "",
               "energy cnn: weights file written by posesynth_train_cnn");
 
+// The schemes' own settings (see configs/paper.flags, section estimate:
+// refinement schemes).
+DEFINE_int32(ceres_max_iterations, 10, "L-BFGS iterations of the Ceres stage");
+DEFINE_int32(ceres_max_energy_evaluations, 200,
+             "energy evaluations of one Ceres refinement");
+DEFINE_double(ceres_stencil_step_px, 1.0,
+              "central-difference step, pixels of silhouette motion");
+DEFINE_int32(ceres_num_starts, 1, "scheme ceres: hypotheses refined");
+DEFINE_int32(anneal_num_chains, 4, "scheme anneal: distinct starts");
+DEFINE_int32(anneal_steps, 50, "scheme anneal: Metropolis steps per chain");
+DEFINE_double(anneal_initial_temperature, 0.5,
+              "scheme anneal: initial temperature / hypothesis energy spread");
+DEFINE_double(anneal_final_temperature, 0.005,
+              "scheme anneal: final temperature / hypothesis energy spread");
+
 namespace posesynth {
 
 inline EnergyFactoryConfig EnergyConfigFromFlags() {
@@ -71,6 +86,16 @@ inline PoseEstimatorConfig EstimatorConfigFromFlags() {
   config.refinement.inlier_min_inliers = FLAGS_inlier_min_inliers;
   config.refinement.inlier_window_px = FLAGS_inlier_window_px;
   config.refinement.inlier_max_triangles = FLAGS_energy_max_triangles;
+  config.refinement.ceres.max_iterations = FLAGS_ceres_max_iterations;
+  config.refinement.ceres.max_energy_evaluations =
+      FLAGS_ceres_max_energy_evaluations;
+  config.refinement.ceres.stencil_step_px = FLAGS_ceres_stencil_step_px;
+  config.refinement.ceres_num_starts = FLAGS_ceres_num_starts;
+  config.refinement.anneal.num_chains = FLAGS_anneal_num_chains;
+  config.refinement.anneal.steps = FLAGS_anneal_steps;
+  config.refinement.anneal.initial_temperature =
+      FLAGS_anneal_initial_temperature;
+  config.refinement.anneal.final_temperature = FLAGS_anneal_final_temperature;
   return config;
 }
 

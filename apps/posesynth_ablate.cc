@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "app_flags.h"
+#include "estimate_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
@@ -54,20 +55,6 @@ DEFINE_int32(ablate_threads, 1, "worker threads (one energy each)");
 DEFINE_string(ablate_output, "",
               "prefix of the .csv, .json and _instances.csv outputs; empty: "
               "print only");
-// The schemes' own settings (see configs/paper.flags, section estimate:
-// refinement schemes).
-DEFINE_int32(ceres_max_iterations, 10, "L-BFGS iterations of the Ceres stage");
-DEFINE_int32(ceres_max_energy_evaluations, 200,
-             "energy evaluations of one Ceres refinement");
-DEFINE_double(ceres_stencil_step_px, 1.0,
-              "central-difference step, pixels of silhouette motion");
-DEFINE_int32(ceres_num_starts, 1, "scheme ceres: hypotheses refined");
-DEFINE_int32(anneal_num_chains, 4, "scheme anneal: distinct starts");
-DEFINE_int32(anneal_steps, 50, "scheme anneal: Metropolis steps per chain");
-DEFINE_double(anneal_initial_temperature, 0.5,
-              "scheme anneal: initial temperature / hypothesis energy spread");
-DEFINE_double(anneal_final_temperature, 0.005,
-              "scheme anneal: final temperature / hypothesis energy spread");
 
 namespace posesynth {
 namespace {
@@ -98,19 +85,6 @@ std::vector<int> ParseIds(const std::string& text) {
   return ids;
 }
 
-RefinementConfig RefinementConfigFromFlags() {
-  RefinementConfig config;
-  config.ceres.max_iterations = FLAGS_ceres_max_iterations;
-  config.ceres.max_energy_evaluations = FLAGS_ceres_max_energy_evaluations;
-  config.ceres.stencil_step_px = FLAGS_ceres_stencil_step_px;
-  config.ceres_num_starts = FLAGS_ceres_num_starts;
-  config.anneal.num_chains = FLAGS_anneal_num_chains;
-  config.anneal.steps = FLAGS_anneal_steps;
-  config.anneal.initial_temperature = FLAGS_anneal_initial_temperature;
-  config.anneal.final_temperature = FLAGS_anneal_final_temperature;
-  return config;
-}
-
 // One annotated instance of a selected object.
 struct Instance {
   int scene_id = 0;
@@ -136,10 +110,10 @@ int Run() {
       obj_ids.push_back(obj_id);
   std::vector<std::string> schemes = SplitList(FLAGS_ablate_schemes);
   if (schemes.empty()) schemes = RefinementSchemeNames();
-  const RefinementConfig refinement = RefinementConfigFromFlags();
+  const RefinementConfig refinement = EstimatorConfigFromFlags().refinement;
   for (const std::string& scheme : schemes)
     MakeRefinementScheme(scheme, refinement);  // throws on an unknown name
-  MakeEnergy(FLAGS_ablate_energy, EnergyFactoryConfig());
+  MakeEnergy(FLAGS_ablate_energy, EnergyConfigFromFlags());
 
   std::printf("posesynth_ablate: seed %llu, energy %s\n%s\n",
               static_cast<unsigned long long>(FLAGS_ablate_seed),
@@ -192,8 +166,8 @@ int Run() {
   auto worker = [&]() {
     try {
       std::unique_ptr<Energy> energy =
-          MakeEnergy(FLAGS_ablate_energy, EnergyFactoryConfig());
-      PoseEstimatorConfig config;
+          MakeEnergy(FLAGS_ablate_energy, EnergyConfigFromFlags());
+      PoseEstimatorConfig config = EstimatorConfigFromFlags();
       config.hypotheses.num_hypotheses = FLAGS_ablate_num_hypotheses;
       config.hypotheses.max_attempts = std::max<int64_t>(
           config.hypotheses.max_attempts, 100LL * FLAGS_ablate_num_hypotheses);
