@@ -1,10 +1,21 @@
 #!/usr/bin/env bash
 # The test suite: installs what is missing, builds (Release, -Werror) and runs
-# every GoogleTest with ctest. Benchmarks are built, not run.
+# every GoogleTest with ctest. Benchmarks are built, not run. A skipped test
+# (GTEST_SKIP, or a failed SetUpTestSuite, which GoogleTest reports as
+# skipped) fails the suite: nothing untested counts as passing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 build_dir="${POSESYNTH_BUILD_DIR:-build}"
 # llvmpipe renders on the calling thread: tests run two at a time instead.
 export LP_NUM_THREADS=0
-ctest --test-dir "${build_dir}" --output-on-failure -j "$(nproc)" --timeout 600
+log="${build_dir}/ctest_output.txt"
+status=0
+ctest --test-dir "${build_dir}" --output-on-failure -j "$(nproc)" --timeout 600 \
+  | tee "${log}" || status=$?
+if grep -q "(Skipped)" "${log}"; then
+  echo "test.sh: these tests were skipped, which counts as a failure:"
+  grep "(Skipped)" "${log}"
+  exit 1
+fi
+exit "${status}"

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -88,7 +89,10 @@ std::vector<InstanceRow> ReadInstances(const std::string& path) {
 class AblateAppTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    *dir_ = std::string(POSESYNTH_BINARY_DIR) + "/ablate_app_test";
+    // One directory per process: ctest runs the suite's tests in parallel
+    // processes, each with its own set-up.
+    *dir_ = std::string(POSESYNTH_BINARY_DIR) + "/ablate_app_test_" +
+            std::to_string(getpid());
     fs::remove_all(*dir_);
     const std::string root = *dir_ + "/dataset";
     GeneratorConfig config;

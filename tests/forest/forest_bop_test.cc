@@ -3,6 +3,7 @@
 // scenes.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -20,7 +21,10 @@ const std::vector<int> kObjIds = {1, 5};  // LM-O ape and can
 class ForestBopTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    *root_ = std::string(POSESYNTH_BINARY_DIR) + "/forest_bop_test_dataset";
+    // One directory per process: ctest runs the suite's tests in parallel
+    // processes, each with its own set-up.
+    *root_ = std::string(POSESYNTH_BINARY_DIR) + "/forest_bop_test_dataset_" +
+             std::to_string(getpid());
     std::filesystem::remove_all(*root_);
     GeneratorConfig config;
     config.models_root = POSESYNTH_SOURCE_DIR "/data/lmo";
