@@ -243,8 +243,6 @@ int Run() {
 int main(int argc, char** argv) {
   gflags::SetUsageMessage(
       "Trains the CNN energy of Krull et al. 2015 by maximum likelihood.");
-  // The flagfiles of configs/ hold every app's section: flags of other
-  // apps are not errors.
   posesynth::ParseAppFlags(&argc, &argv);
   try {
     return posesynth::Run();

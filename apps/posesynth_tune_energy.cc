@@ -212,8 +212,6 @@ int Run() {
 int main(int argc, char** argv) {
   gflags::SetUsageMessage(
       "posesynth_tune_energy --dataset=ROOT --forest=FILE [--split=test]");
-  // The flagfiles of configs/ hold every app's section: flags of other
-  // apps are not errors.
   posesynth::ParseAppFlags(&argc, &argv);
   try {
     return posesynth::Run();
