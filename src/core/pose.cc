@@ -11,11 +11,11 @@
 namespace posesynth {
 namespace {
 
-// A Pose's rotation must be orthonormal to 1e-4. Files are read with 1e-2:
+// A Pose's rotation must be orthonormal to 1e-4. Files are read with
+// Pose::kFileRotationTolerance (1e-2):
 // BOP stores 8 digits, and LM-O's ground truth deviates by up to 2e-3
 // (scene 2, image 8, object 8); FromBop re-orthonormalises what it reads.
 constexpr double kOrthonormalityTolerance = 1e-4;
-constexpr double kFileOrthonormalityTolerance = 1e-2;
 
 void CheckRotation(const Eigen::Matrix3d& rotation, const char* what,
                    double tolerance = kOrthonormalityTolerance) {
@@ -61,7 +61,7 @@ Pose Pose::FromBop(const std::array<double, 9>& cam_R_m2c,
   Eigen::Matrix3d rotation;
   rotation << cam_R_m2c[0], cam_R_m2c[1], cam_R_m2c[2], cam_R_m2c[3],
       cam_R_m2c[4], cam_R_m2c[5], cam_R_m2c[6], cam_R_m2c[7], cam_R_m2c[8];
-  CheckRotation(rotation, "cam_R_m2c", kFileOrthonormalityTolerance);
+  CheckRotation(rotation, "cam_R_m2c", Pose::kFileRotationTolerance);
   return Pose(
       Orthonormalize(rotation),
       Eigen::Vector3d(cam_t_m2c_mm[0], cam_t_m2c_mm[1], cam_t_m2c_mm[2]));

@@ -1,6 +1,5 @@
 #include "bop_pose.h"
 
-#include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
 
@@ -22,16 +21,14 @@ Pose PoseFromBopFile(const std::array<double, 9>& rotation,
   const double error =
       (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = r.determinant();
-  if (error > kBopRotationTolerance || det <= 0.0) {
+  if (error > Pose::kFileRotationTolerance || det <= 0.0) {
     std::ostringstream message;
     message << where << ": '" << key
             << "' is not a rotation (|R^T R - I| = " << error
             << ", det = " << det << ")";
     throw Error(message.str());
   }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
-      r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return Pose(svd.matrixU() * svd.matrixV().transpose(), t);
+  return Pose::FromBop(rotation, translation_mm);
 }
 
 }  // namespace posesynth

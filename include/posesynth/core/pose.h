@@ -17,6 +17,8 @@ class Pose {
   // BOP's cam_R_m2c (row-major 3x3) and cam_t_m2c (mm). Accepts |R^T R - I|
   // up to 1e-2 (real annotations deviate by up to 2e-3) and re-orthonormalises
   // R; throws on NaN or on a matrix that is no rotation.
+  // The largest |R^T R - I| (max entry) FromBop accepts.
+  static constexpr double kFileRotationTolerance = 1e-2;
   static Pose FromBop(const std::array<double, 9>& cam_R_m2c,
                       const std::array<double, 3>& cam_t_m2c_mm);
   std::array<double, 9> BopRotation() const;  // row-major
