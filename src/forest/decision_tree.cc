@@ -245,17 +245,23 @@ class TreeBuilder {
     const int num_objects = num_classes_ - 1;
     leaf.class_probability.assign(num_classes_, 0.0f);
     std::vector<std::vector<Eigen::Vector3f>> coordinates(num_objects);
+    // p_t(c) = sum of the weights of class c / sum of all weights.
+    std::vector<double> class_weight(num_classes_, 0.0);
+    double total_weight = 0.0;
     for (int i = begin; i < end; ++i) {
       const TrainingPixel& pixel = set_.pixels[order_[i]];
-      leaf.class_probability[pixel.object + 1] += 1.0f;
+      class_weight[pixel.object + 1] += pixel.weight;
+      total_weight += pixel.weight;
       if (pixel.object >= 0) {
         coordinates[pixel.object].emplace_back(pixel.coordinates_mm[0],
                                                pixel.coordinates_mm[1],
                                                pixel.coordinates_mm[2]);
       }
     }
-    for (float& p : leaf.class_probability)
-      p /= static_cast<float>(end - begin);
+    for (int c = 0; c < num_classes_; ++c) {
+      leaf.class_probability[c] =
+          static_cast<float>(class_weight[c] / total_weight);
+    }
     leaf.modes.resize(num_objects);
     constexpr size_t kMaxModePoints = 500;
     for (int k = 0; k < num_objects; ++k) {

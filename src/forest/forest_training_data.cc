@@ -25,7 +25,8 @@ std::string MaskVisibPath(const BopDataset& dataset, const std::string& split,
 }
 
 // Draws up to count of the candidates without replacement (partial
-// Fisher-Yates), in the order drawn.
+// Fisher-Yates), in the order drawn; each drawn pixel stands for n / k of
+// the candidates (its weight).
 std::vector<TrainingPixel> Draw(std::vector<TrainingPixel> candidates,
                                 int count, Rng* rng) {
   const int n = static_cast<int>(candidates.size());
@@ -34,6 +35,9 @@ std::vector<TrainingPixel> Draw(std::vector<TrainingPixel> candidates,
     std::swap(candidates[i], candidates[rng->UniformInt(i, n - 1)]);
   }
   candidates.resize(k);
+  for (TrainingPixel& pixel : candidates) {
+    pixel.weight = static_cast<float>(n) / static_cast<float>(k);
+  }
   return candidates;
 }
 

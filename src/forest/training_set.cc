@@ -28,6 +28,10 @@ void TrainingSet::Validate() const {
     if (!image.HasDepth(pixel.x, pixel.y)) {
       throw Error(where + " has no depth");
     }
+    if (!(pixel.weight > 0.0f) || !std::isfinite(pixel.weight)) {
+      throw Error(where + " has weight " + std::to_string(pixel.weight) +
+                  " (must be positive and finite)");
+    }
   }
 }
 

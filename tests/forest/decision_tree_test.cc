@@ -44,6 +44,34 @@ TEST(DecisionTreeTest, TrainingRespectsDepthAndNodeSizeLimits) {
   }
 }
 
+TEST(DecisionTreeTest, LeafClassDistributionCountsPixelWeights) {
+  // A uniform image, and offsets below half a pixel (0.3 px*m at 0.8 m),
+  // so every probe reads its own pixel: no feature separates anything and
+  // the tree is one leaf. 30 background samples standing for 10 pixels each against 70
+  // object samples of weight 1: p(background) = 300 / 370, not 30 / 100.
+  TrainingSet set;
+  set.objects.resize(1);
+  set.images.emplace_back(cv::Mat(20, 20, CV_8UC3, cv::Scalar(90, 90, 90)),
+                          cv::Mat(20, 20, CV_32FC1, cv::Scalar(800.0f)));
+  for (int i = 0; i < 100; ++i) {
+    TrainingPixel pixel;
+    pixel.x = static_cast<int16_t>(i % 20);
+    pixel.y = static_cast<int16_t>(i / 20);
+    pixel.object = i < 30 ? -1 : 0;
+    pixel.weight = i < 30 ? 10.0f : 1.0f;
+    set.pixels.push_back(pixel);
+  }
+  ForestParameters parameters;
+  parameters.min_samples_per_node = 5;
+  parameters.features_per_node = 20;
+  parameters.max_offset_pxm = 0.3;
+  const DecisionTree tree =
+      DecisionTree::Train(set, parameters, Rng(1), 1, nullptr, nullptr);
+  ASSERT_EQ(tree.leaves().size(), 1u);
+  EXPECT_NEAR(tree.leaves()[0].class_probability[0], 300.0f / 370.0f, 1e-6f);
+  EXPECT_NEAR(tree.leaves()[0].class_probability[1], 70.0f / 370.0f, 1e-6f);
+}
+
 TEST(DecisionTreeTest, RejectsMalformedTrees) {
   TreeNode root;
   root.left = 1;

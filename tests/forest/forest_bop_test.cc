@@ -11,6 +11,7 @@
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_evaluation.h"
 #include "posesynth/forest/forest_training_data.h"
+#include "posesynth/io/image_io.h"
 #include "posesynth/synth/dataset_generator.h"
 
 namespace posesynth {
@@ -83,8 +84,40 @@ TEST_F(ForestBopTest, TrainingPixelsAreLabelledObjectsAndBackground) {
   const std::vector<int64_t> counts = training_set_->ClassCounts();
   ASSERT_EQ(counts.size(), 3u);
   for (int64_t count : counts) EXPECT_GT(count, 1000);
-  // Object coordinates lie on the model, inside its models_info box.
+  // Each image's background samples stand for all of its background
+  // pixels with depth: their weights sum to that count.
   const BopDataset dataset(*root_);
+  const std::vector<std::pair<int, int>> frames =
+      SplitImages(dataset, "train", 0);
+  ASSERT_EQ(frames.size(), training_set_->images.size());
+  std::vector<double> background_weight(frames.size(), 0.0);
+  for (const TrainingPixel& pixel : training_set_->pixels) {
+    EXPECT_GE(pixel.weight, 1.0f);
+    if (pixel.object < 0) background_weight[pixel.image] += pixel.weight;
+  }
+  for (size_t f = 0; f < frames.size(); f += 7) {
+    const auto [scene_id, im_id] = frames[f];
+    const Frame frame = dataset.LoadFrame("train", scene_id, im_id);
+    const FeatureImage& image = training_set_->images[f];
+    cv::Mat visible = cv::Mat::zeros(frame.rgb.size(), CV_8UC1);
+    for (size_t i = 0; i < frame.gt.size(); ++i) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "/mask_visib/%06d_%06d.png", im_id,
+                    static_cast<int>(i));
+      visible |= ReadMaskImage(dataset.ScenePath("train", scene_id) + name);
+    }
+    int background_pixels = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) {
+        background_pixels +=
+            image.HasDepth(x, y) && visible.at<uint8_t>(y, x) == 0;
+      }
+    }
+    EXPECT_NEAR(background_weight[f], background_pixels,
+                1e-3 * background_pixels)
+        << "image " << f;
+  }
+  // Object coordinates lie on the model, inside its models_info box.
   for (const TrainingPixel& pixel : training_set_->pixels) {
     if (pixel.object < 0) continue;
     const ForestObject& object = training_set_->objects[pixel.object];

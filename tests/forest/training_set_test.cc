@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -63,6 +65,13 @@ TEST(TrainingSetTest, ValidateRejectsPixelsWithoutDepthOrOutside) {
   set.pixels[0].object = 1;
   set.pixels[0].image = 1;  // unknown image
   EXPECT_THROW(set.Validate(), Error);
+  set.pixels[0].image = 0;
+  EXPECT_NO_THROW(set.Validate());
+  for (float weight : {0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
+                       std::numeric_limits<float>::infinity()}) {
+    set.pixels[0].weight = weight;
+    EXPECT_THROW(set.Validate(), Error) << "weight " << weight;
+  }
 }
 
 }  // namespace

@@ -22,9 +22,10 @@ struct TreeNode {
 };
 
 // What a leaf predicts (Brachmann et al. 2014, Sec. 3.1): p_t(c) for c =
-// background (index 0) and each object (1 + k), and per object k the
-// largest mean-shift mode of its samples' coordinates (support 0 = the leaf
-// holds no sample of object k, no mode).
+// background (index 0) and each object (1 + k), the share of the leaf's
+// training pixel weight (TrainingPixel::weight) of class c, and per object k
+// the largest mean-shift mode of its samples' coordinates (support 0 = the
+// leaf holds no sample of object k, no mode).
 struct TreeLeaf {
   std::vector<float> class_probability;
   std::vector<CoordinateMode> modes;

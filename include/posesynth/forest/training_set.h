@@ -19,11 +19,19 @@ struct ForestObject {
 // One training pixel: where it is, and its label (Brachmann et al. 2014,
 // Sec. 3.1): background (object = -1) or object `object` (an index into
 // TrainingSet::objects) with its object coordinate in mm.
+//
+// weight is the number of image pixels the sample stands for: pixels are
+// drawn per image and instance at very different rates (a few hundred of an
+// object's thousand pixels, a thousand of 300k background pixels), so the
+// leaves' class distributions count weight, not samples, and are the
+// class frequencies of the training images themselves, not of the draw
+// (Horvitz-Thompson weighting; the split objective counts samples).
 struct TrainingPixel {
   int32_t image = 0;
   int16_t x = 0;
   int16_t y = 0;
   int16_t object = -1;
+  float weight = 1.0f;
   float coordinates_mm[3] = {0.0f, 0.0f, 0.0f};
 };
 
@@ -35,7 +43,8 @@ struct TrainingSet {
   std::vector<TrainingPixel> pixels;
 
   // Throws posesynth::Error when a pixel lies outside its image, has no
-  // depth, or names an unknown image or object.
+  // depth, names an unknown image or object, or has a weight that is not
+  // positive and finite.
   void Validate() const;
   // Pixels per class: [0] background, [1 + k] object k.
   std::vector<int64_t> ClassCounts() const;
