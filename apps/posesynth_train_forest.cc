@@ -190,22 +190,36 @@ int Run() {
     const std::vector<ObjectForestAccuracy> accuracies = EvaluateForest(
         forest, dataset, FLAGS_forest_eval_split, FLAGS_forest_max_eval_images,
         FLAGS_forest_max_render_triangles, FLAGS_forest_num_threads, true);
-    std::printf("\naccuracy on %s\n%-7s %7s %10s %7s %11s %12s %11s\n",
-                FLAGS_forest_eval_split.c_str(), "obj_id", "images",
-                "visible px", "IoU", "trivial IoU", "median (mm)",
-                "within 2cm");
+    // Coordinates of the best tree on all visible pixels (strict: a pixel
+    // without a mode counts as wrong), against the box centre, and on the
+    // visible pixels segmented as the object.
+    std::printf(
+        "\naccuracy on %s (coordinates in mm)\n"
+        "%-6s %6s %9s %6s %7s | %7s %7s %6s | %9s %7s %6s\n",
+        FLAGS_forest_eval_split.c_str(), "obj_id", "images", "visible", "IoU",
+        "trivial", "median", "centre", "<=2cm", "segmented", "median", "<=2cm");
     nlohmann::json rows = nlohmann::json::array();
     for (const ObjectForestAccuracy& a : accuracies) {
-      std::printf("%-7d %7d %10lld %7.3f %11.3f %12.1f %11.3f\n", a.obj_id,
-                  a.num_images, static_cast<long long>(a.visible_pixels), a.iou,
-                  a.trivial_iou, a.median_error_mm, a.within_20mm);
-      rows.push_back({{"obj_id", a.obj_id},
-                      {"images", a.num_images},
-                      {"visible_pixels", a.visible_pixels},
-                      {"iou", a.iou},
-                      {"trivial_iou", a.trivial_iou},
-                      {"median_error_mm", a.median_error_mm},
-                      {"within_20mm", a.within_20mm}});
+      std::printf(
+          "%-6d %6d %9lld %6.3f %7.3f | %7.1f %7.1f %6.3f | %9lld %7.1f "
+          "%6.3f\n",
+          a.obj_id, a.num_images, static_cast<long long>(a.visible_pixels),
+          a.iou, a.trivial_iou, a.median_error_mm, a.trivial_median_error_mm,
+          a.within_20mm, static_cast<long long>(a.segmented_pixels),
+          a.segmented_median_error_mm, a.segmented_within_20mm);
+      rows.push_back(
+          {{"obj_id", a.obj_id},
+           {"images", a.num_images},
+           {"visible_pixels", a.visible_pixels},
+           {"iou", a.iou},
+           {"trivial_iou", a.trivial_iou},
+           {"median_error_mm", a.median_error_mm},
+           {"within_20mm", a.within_20mm},
+           {"centre_median_error_mm", a.trivial_median_error_mm},
+           {"centre_within_20mm", a.trivial_within_20mm},
+           {"segmented_pixels", a.segmented_pixels},
+           {"segmented_median_error_mm", a.segmented_median_error_mm},
+           {"segmented_within_20mm", a.segmented_within_20mm}});
     }
     stats["evaluation"] = {{"split", FLAGS_forest_eval_split},
                            {"objects", rows}};

@@ -6,6 +6,8 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <tuple>
+#include <utility>
 
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
@@ -21,7 +23,21 @@ struct Tally {
   int64_t intersection = 0, united = 0, truth = 0, with_depth = 0;
   std::vector<float> errors_mm;
   std::vector<float> centre_errors_mm;
+  std::vector<float> segmented_errors_mm;
 };
+
+// The median of values (reordered) and the share of them <= 20 mm.
+std::pair<double, double> MedianAndWithin20mm(std::vector<float>* values) {
+  if (values->empty()) return {0.0, 0.0};
+  std::vector<float>& v = *values;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  const double median = v[v.size() / 2];
+  const double within =
+      static_cast<double>(std::count_if(v.begin(), v.end(),
+                                        [](float e) { return e <= 20.0f; })) /
+      v.size();
+  return {median, within};
+}
 
 }  // namespace
 
@@ -120,9 +136,11 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
               box.box_min_mm + 0.5f * box.box_size_mm;
           tally.centre_errors_mm.push_back(static_cast<float>(
               cv::norm(g - cv::Vec3f(centre.x(), centre.y(), centre.z()))));
-          tally.errors_mm.push_back(std::isnan(c[0])
-                                        ? std::numeric_limits<float>::infinity()
-                                        : static_cast<float>(cv::norm(c - g)));
+          const float error = std::isnan(c[0])
+                                  ? std::numeric_limits<float>::infinity()
+                                  : static_cast<float>(cv::norm(c - g));
+          tally.errors_mm.push_back(error);
+          if (predicted) tally.segmented_errors_mm.push_back(error);
         }
       }
     }
@@ -143,18 +161,15 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
         tally.with_depth > 0
             ? static_cast<double>(tally.truth) / tally.with_depth
             : 0.0;
-    if (!tally.errors_mm.empty()) {
-      std::vector<float>& e = tally.errors_mm;
-      std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
-      accuracy.median_error_mm = e[e.size() / 2];
-      accuracy.within_20mm =
-          static_cast<double>(std::count_if(
-              e.begin(), e.end(), [](float v) { return v <= 20.0f; })) /
-          e.size();
-      std::vector<float>& c = tally.centre_errors_mm;
-      std::nth_element(c.begin(), c.begin() + c.size() / 2, c.end());
-      accuracy.trivial_median_error_mm = c[c.size() / 2];
-    }
+    std::tie(accuracy.median_error_mm, accuracy.within_20mm) =
+        MedianAndWithin20mm(&tally.errors_mm);
+    std::tie(accuracy.trivial_median_error_mm, accuracy.trivial_within_20mm) =
+        MedianAndWithin20mm(&tally.centre_errors_mm);
+    accuracy.segmented_pixels =
+        static_cast<int64_t>(tally.segmented_errors_mm.size());
+    std::tie(accuracy.segmented_median_error_mm,
+             accuracy.segmented_within_20mm) =
+        MedianAndWithin20mm(&tally.segmented_errors_mm);
     accuracies.push_back(accuracy);
   }
   return accuracies;

@@ -1,6 +1,6 @@
 // The forest on a tiny synthetic BOP dataset of real LM-O models, generated
-// at test time: trained on the train split, evaluated on held-out test
-// scenes.
+// at test time: trained on cluttered tables, evaluated on other, held-out
+// tables.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -17,7 +17,8 @@
 namespace posesynth {
 namespace {
 
-const std::vector<int> kObjIds = {1, 5};  // LM-O ape and can
+// LM-O cat and driller: neither symmetric, so a coordinate has one answer.
+const std::vector<int> kObjIds = {6, 8};
 
 class ForestBopTest : public ::testing::Test {
  protected:
@@ -36,31 +37,24 @@ class ForestBopTest : public ::testing::Test {
     config.max_render_triangles = 3000;
     config.camera = KinectCamera(160, 120);
     config.num_threads = 2;
-    config.train.min_distance_mm = 450.0;
-    config.train.max_distance_mm = 800.0;
-    // Train views over the test split's range of viewpoints (cameras 25-80
-    // degrees above the table), as Brachmann et al. 2014 sample the view
-    // hemisphere of the test conditions.
-    config.train.min_elevation_deg = 20.0;
-    config.train.max_elevation_deg = 85.0;
-    config.train.max_inplane_deg = 30.0;
-    config.images_per_scene = 40;
-    GenerateTrainSplit(config, *root_, Rng(1));
-    config.num_scenes = 3;
-    config.images_per_scene = 3;
-    config.test.distractors_per_scene = 2;
+    config.test.distractors_per_scene = 3;
     config.test.min_camera_distance_mm = 500.0;
     config.test.max_camera_distance_mm = 800.0;
     config.test.occlusion_level = 0.3;
-    GenerateTestSplit(config, *root_, Rng(2));
+    // Training tables and test tables from the same generator, other seeds
+    // (as scripts/demo.sh trains its forest).
+    config.num_scenes = 40;
+    config.images_per_scene = 4;
+    GenerateTestSplit(config, *root_, Rng(1), "train");
+    config.num_scenes = 3;
+    config.images_per_scene = 3;
+    GenerateTestSplit(config, *root_, Rng(2), "test");
 
     const BopDataset dataset(*root_);
     TrainingDataOptions options;
     options.obj_ids = kObjIds;
-    options.object_pixels_per_image = 400;
-    // Three background pixels per object pixel: test scenes are mostly
-    // background, and a balanced sample over-predicts the object there.
-    options.background_pixels_per_image = 1200;
+    options.object_pixels_per_image = 300;
+    options.background_pixels_per_image = 600;
     options.max_render_triangles = 3000;
     options.num_threads = 2;
     options.show_progress = false;
@@ -129,24 +123,40 @@ TEST_F(ForestBopTest, TrainingPixelsAreLabelledObjectsAndBackground) {
   }
 }
 
-TEST_F(ForestBopTest, SegmentsHeldOutScenesFarAboveTrivial) {
+TEST_F(ForestBopTest, SegmentsAndRegressesHeldOutScenesFarAboveTrivial) {
   const BopDataset dataset(*root_);
   const std::vector<ObjectForestAccuracy> accuracies =
       EvaluateForest(*forest_, dataset, "test", 0, 3000, 2, false);
   ASSERT_EQ(accuracies.size(), kObjIds.size());
   for (const ObjectForestAccuracy& a : accuracies) {
-    ASSERT_GT(a.visible_pixels, 100) << "obj " << a.obj_id;
-    // The trivial "everything is the object" predictor reaches the object's
-    // share of the pixels with depth (a few percent here); the issue asks
-    // for well above it. Coordinates are checked on the synthetic scenes of
-    // forest_test.cc; on these 160x120 LM-O images a CI-sized forest does not
-    // yet beat the box-centre predictor, so they are printed, not asserted.
-    EXPECT_GT(a.iou, 3.0 * a.trivial_iou) << "obj " << a.obj_id;
     std::printf(
-        "obj %d: IoU %.3f (trivial %.3f), median %.1f mm (centre %.1f mm), "
-        "within 2 cm %.3f\n",
+        "obj %d: IoU %.3f (trivial %.3f); all visible: median %.1f mm "
+        "(centre %.1f mm), within 2 cm %.3f (centre %.3f); segmented: "
+        "median %.1f mm, within 2 cm %.3f\n",
         a.obj_id, a.iou, a.trivial_iou, a.median_error_mm,
-        a.trivial_median_error_mm, a.within_20mm);
+        a.trivial_median_error_mm, a.within_20mm, a.trivial_within_20mm,
+        a.segmented_median_error_mm, a.segmented_within_20mm);
+    ASSERT_GT(a.visible_pixels, 100) << "obj " << a.obj_id;
+    ASSERT_GT(a.segmented_pixels, 50) << "obj " << a.obj_id;
+    const double diameter_mm = dataset.models_info().at(a.obj_id).diameter_mm;
+    // Floors, against trivial predictors on the same pixels; this
+    // deterministic configuration measured IoU 0.63 / 0.47 (cat / driller)
+    // against 0.021 / 0.056 for "every pixel is the object", and on
+    // segmented pixels 0.39 / 0.13 within 2 cm against 0.063 / 0.015 for
+    // "the box centre", with medians of 0.19 / 0.24 diameters.
+    // - Segmentation well above trivial: 5x its IoU.
+    EXPECT_GT(a.iou, 5.0 * a.trivial_iou) << "obj " << a.obj_id;
+    // - Coordinates that locate the surface point, not just the object:
+    //   3x the centre's share within 2 cm, a median below the centre's on
+    //   all visible pixels, and a median under 0.3 diameters (the
+    //   hypotheses' triplet check rejects pairs off by 5% of it; RANSAC
+    //   needs only some pixels right) where the forest sees the object.
+    EXPECT_GT(a.segmented_within_20mm, 3.0 * a.trivial_within_20mm)
+        << "obj " << a.obj_id;
+    EXPECT_LT(a.median_error_mm, a.trivial_median_error_mm)
+        << "obj " << a.obj_id;
+    EXPECT_LT(a.segmented_median_error_mm, 0.3 * diameter_mm)
+        << "obj " << a.obj_id;
   }
 }
 

@@ -26,8 +26,15 @@ struct ObjectForestAccuracy {
   // as an infinite error.
   double median_error_mm = 0.0;
   double within_20mm = 0.0;  // share of visible pixels within 2 cm
-  // The median error of the trivial predictor "the centre of the box".
+  // The trivial predictor "the centre of the box": its median error and
+  // its share of visible pixels within 2 cm.
   double trivial_median_error_mm = 0.0;
+  double trivial_within_20mm = 0.0;
+  // The same two measures over the visible pixels the forest segments as
+  // the object (p > 0.5), where the hypotheses draw most of their pixels.
+  int64_t segmented_pixels = 0;
+  double segmented_median_error_mm = 0.0;
+  double segmented_within_20mm = 0.0;
 };
 
 // Predicts every image of the split (at most max_images, spread evenly,
