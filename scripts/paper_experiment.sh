@@ -10,12 +10,20 @@
 #   4. estimate the test poses with the same forest and hypotheses, energy
 #      brachmann versus cnn (posesynth_estimate), and evaluate both per object
 #      and by occlusion bin (posesynth_eval).
-# Sizes come from configs/small.flags (SCALE=small, CI-sized) or
-# configs/paper.flags (SCALE=paper). Output: ${OUT:-experiment}/.
+# Sizes come from configs/small.flags (SCALE=small, CI-sized, plumbing
+# only), configs/demo.flags (SCALE=demo: the demo's sizes, tens of minutes
+# on 2 cores) or configs/paper.flags (SCALE=paper). Output:
+# ${OUT:-experiment}/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scale="${SCALE:-small}"
 flags="configs/${scale}.flags"
+# The training tables of the forests and the CNN: as many as the test's,
+# except at the demo's size, whose test split is small (as scripts/demo.sh).
+train_tables=()
+if [[ "${scale}" == demo ]]; then
+  train_tables=(--synth_num_scenes=60 --synth_images_per_scene=8)
+fi
 out="${OUT:-experiment}"
 bin="${POSESYNTH_BUILD_DIR:-build}"
 mkdir -p "${out}"
@@ -28,17 +36,19 @@ for program in posesynth_generate posesynth_train_forest posesynth_train_cnn \
 done
 start=$(date +%s)
 
-# The CNN's side (Sec. 4.2): a forest for objects 4 and 15 trained on
-# isolated views ("train"), and occluded scenes of both ("test" split
-# generator, saved as split "occluded") for the CNN's training (object 15)
-# and validation (object 4).
-"${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=train \
-    --synth_models_root=data/lm_extra --synth_obj_ids=4,15 \
-    --synth_distractor_roots=data/lmo --synth_output_dir="${out}/lm_extra"
+# The CNN's side (Sec. 4.2): a forest for objects 4 and 15, and occluded
+# scenes of both (split "occluded") for the CNN's training (object 15) and
+# validation (object 4). Forests train on cluttered tables like the scenes
+# they are used on (split "train", other seeds): better than on views of
+# each object alone (README, "The forest").
+"${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
+    --synth_split_name=train --synth_models_root=data/lm_extra \
+    --synth_obj_ids=4,15 --synth_distractor_roots=data/lmo \
+    --synth_seed=5 "${train_tables[@]}" --synth_output_dir="${out}/lm_extra"
 "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
     --synth_split_name=occluded --synth_models_root=data/lm_extra \
     --synth_obj_ids=4,15 --synth_distractor_roots=data/lmo \
-    --synth_seed=2 --synth_output_dir="${out}/lm_extra"
+    --synth_seed=2 "${train_tables[@]}" --synth_output_dir="${out}/lm_extra"
 "${bin}/posesynth_train_forest" --flagfile="${flags}" \
     --forest_dataset="${out}/lm_extra" --forest_obj_ids=4,15 \
     --forest_eval_split=occluded --forest_output="${out}/forest_lm_extra.bin"
@@ -51,8 +61,9 @@ start=$(date +%s)
 # The test side (Sec. 4.3, as the paper: another forest for testing): the 8
 # LM-O objects, LM-O-like occlusion, one forest and the same hypotheses
 # (same seed) for both energies.
-"${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=train \
-    --synth_models_root=data/lmo --synth_seed=3 --synth_output_dir="${out}/lmo"
+"${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
+    --synth_split_name=train --synth_models_root=data/lmo --synth_seed=3 \
+    "${train_tables[@]}" --synth_output_dir="${out}/lmo"
 "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
     --synth_models_root=data/lmo --synth_occlusion_level=1.0 --synth_seed=4 \
     --synth_output_dir="${out}/lmo"
