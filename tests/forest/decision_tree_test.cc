@@ -47,8 +47,9 @@ TEST(DecisionTreeTest, TrainingRespectsDepthAndNodeSizeLimits) {
 TEST(DecisionTreeTest, LeafClassDistributionCountsPixelWeights) {
   // A uniform image, and offsets below half a pixel (0.3 px*m at 0.8 m),
   // so every probe reads its own pixel: no feature separates anything and
-  // the tree is one leaf. 30 background samples standing for 10 pixels each against 70
-  // object samples of weight 1: p(background) = 300 / 370, not 30 / 100.
+  // the tree is one leaf. 30 background samples standing for 10 pixels each
+  // against 70 object samples of weight 1: p(background) = 300 / 370, not 30 /
+  // 100.
   TrainingSet set;
   set.objects.resize(1);
   set.images.emplace_back(cv::Mat(20, 20, CV_8UC3, cv::Scalar(90, 90, 90)),
