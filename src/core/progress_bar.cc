@@ -49,11 +49,20 @@ void ProgressBar::Draw(bool final_draw) {
   const double left = rate > 0.0 ? (total_ - done_) / rate : 0.0;
   std::string bar(kBarWidth, '.');
   for (int i = 0; i < filled && i < kBarWidth; ++i) bar[i] = '#';
-  std::fprintf(stderr, "\r[%s] %lld/%lld  %.2f %s/s  %s %.0fs  %s%s",
-               bar.c_str(), static_cast<long long>(done_),
-               static_cast<long long>(total_), rate, unit_.c_str(),
-               final_draw ? "took" : "ETA", final_draw ? elapsed : left,
-               label_.c_str(), final_draw ? "\n" : "");
+  // Before 1% is done the rate says little (a forest's first leaf comes
+  // only after the work of the levels above it), so no estimate yet.
+  char time_text[32];
+  if (final_draw) {
+    std::snprintf(time_text, sizeof(time_text), "took %.0fs", elapsed);
+  } else if (fraction < 0.01) {
+    std::snprintf(time_text, sizeof(time_text), "ETA --");
+  } else {
+    std::snprintf(time_text, sizeof(time_text), "ETA %.0fs", left);
+  }
+  std::fprintf(stderr, "\r[%s] %lld/%lld  %.2f %s/s  %s  %s%s", bar.c_str(),
+               static_cast<long long>(done_), static_cast<long long>(total_),
+               rate, unit_.c_str(), time_text, label_.c_str(),
+               final_draw ? "\n" : "");
   std::fflush(stderr);
 }
 
