@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "posesynth/core/error.h"
+
 namespace posesynth {
 
 // Parses the command line as gflags::ParseCommandLineFlags does, with one
@@ -76,6 +78,22 @@ inline void ParseAppFlags(int* argc, char*** argv) {
   }
   *argc = new_argc;
   *argv = new_argv;
+}
+
+// The main() of every program: sets the usage line, parses the flags with
+// ParseAppFlags and returns run()'s exit code; a posesynth::Error becomes
+// "<program>: <message>" on stderr and exit code 1.
+template <typename Run>
+int RunApp(const char* program, const char* usage, int argc, char** argv,
+           Run run) {
+  gflags::SetUsageMessage(usage);
+  ParseAppFlags(&argc, &argv);
+  try {
+    return run();
+  } catch (const Error& error) {
+    std::fprintf(stderr, "%s: %s\n", program, error.what());
+    return 1;
+  }
 }
 
 }  // namespace posesynth

@@ -277,14 +277,9 @@ int Run() {
 }  // namespace posesynth
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return posesynth::RunApp(
+      "posesynth_ablate",
       "runs every refinement scheme on the same hypotheses and prints the "
-      "ablation table (see the file's header)");
-  posesynth::ParseAppFlags(&argc, &argv);
-  try {
-    return posesynth::Run();
-  } catch (const posesynth::Error& error) {
-    std::fprintf(stderr, "posesynth_ablate: %s\n", error.what());
-    return 1;
-  }
+      "ablation table (see the file's header)",
+      argc, argv, [] { return posesynth::Run(); });
 }

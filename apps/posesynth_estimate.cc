@@ -360,20 +360,18 @@ int Run() {
 }  // namespace posesynth
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return posesynth::RunApp(
+      "posesynth_estimate",
       "posesynth_estimate --dataset=ROOT --forest=FILE [--split=test] "
-      "[--energy=brachmann] [--refinement=inlier] [--output=results.csv]");
-  posesynth::ParseAppFlags(&argc, &argv);
-  try {
-    if (FLAGS_energy == "cnn") {
-      // Frames run in parallel, each network with its share of the cores.
-      const int cores = static_cast<int>(std::thread::hardware_concurrency());
-      posesynth::ConfigureAllocatorForTorch(
-          std::max(1, cores / std::max(1, FLAGS_threads)));
-    }
-    return posesynth::Run();
-  } catch (const posesynth::Error& error) {
-    std::fprintf(stderr, "posesynth_estimate: %s\n", error.what());
-    return 1;
-  }
+      "[--energy=brachmann] [--refinement=inlier] [--output=results.csv]",
+      argc, argv, [] {
+        if (FLAGS_energy == "cnn") {
+          // Frames run in parallel, each network with its share of the cores.
+          const int cores =
+              static_cast<int>(std::thread::hardware_concurrency());
+          posesynth::ConfigureAllocatorForTorch(
+              std::max(1, cores / std::max(1, FLAGS_threads)));
+        }
+        return posesynth::Run();
+      });
 }

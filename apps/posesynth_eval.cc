@@ -103,23 +103,21 @@ int Run() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return posesynth::RunApp(
+      "posesynth_eval",
       "posesynth_eval --dataset=DIR --split=test --results=FILE.csv "
       "--out=DIR [--objects=1,5] [--scene_ids=2]\n"
       "Percent of correct poses (ADD / ADD-S < 10% of the diameter) per "
-      "object and by occlusion, with the BOP errors per instance.");
-  posesynth::ParseAppFlags(&argc, &argv);
-  // Deterministic: no random numbers, so no seed.
-  std::cout << "posesynth_eval --dataset=" << FLAGS_dataset
-            << " --split=" << FLAGS_split << " --results=" << FLAGS_results
-            << " --out=" << FLAGS_out << " --objects=" << FLAGS_objects
-            << " --scene_ids=" << FLAGS_scene_ids
-            << " --correct_fraction_of_diameter="
-            << FLAGS_correct_fraction_of_diameter << "\n";
-  try {
-    return Run();
-  } catch (const posesynth::Error& error) {
-    std::cerr << "posesynth_eval: " << error.what() << "\n";
-    return 1;
-  }
+      "object and by occlusion, with the BOP errors per instance.",
+      argc, argv, [] {
+        // Deterministic: no random numbers, so no seed.
+        std::cout << "posesynth_eval --dataset=" << FLAGS_dataset
+                  << " --split=" << FLAGS_split
+                  << " --results=" << FLAGS_results << " --out=" << FLAGS_out
+                  << " --objects=" << FLAGS_objects
+                  << " --scene_ids=" << FLAGS_scene_ids
+                  << " --correct_fraction_of_diameter="
+                  << FLAGS_correct_fraction_of_diameter << "\n";
+        return Run();
+      });
 }

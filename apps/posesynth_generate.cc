@@ -128,62 +128,66 @@ void Report(const posesynth::GenerationSummary& summary,
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
-      "Writes a synthetic BOP dataset: --synth_split=train (each object alone "
-      "over clutter) or test (cluttered, occluded table scenes).");
-  posesynth::ParseAppFlags(&argc, &argv);
-  try {
-    if (FLAGS_synth_output_dir.empty()) {
-      throw posesynth::Error("--synth_output_dir is required");
-    }
-    if (FLAGS_synth_split != "train" && FLAGS_synth_split != "test") {
-      throw posesynth::Error("--synth_split must be train or test, not '" +
-                             FLAGS_synth_split + "'");
-    }
-    posesynth::GeneratorConfig config;
-    config.models_root = FLAGS_synth_models_root;
-    config.obj_ids = ParseIds(FLAGS_synth_obj_ids);
-    config.distractor_roots = SplitList(FLAGS_synth_distractor_roots);
-    config.num_primitives = FLAGS_synth_num_primitives;
-    config.max_render_triangles = FLAGS_synth_max_render_triangles;
-    config.camera =
-        posesynth::KinectCamera(FLAGS_synth_width, FLAGS_synth_height);
-    config.num_scenes = FLAGS_synth_num_scenes;
-    config.images_per_scene = FLAGS_synth_images_per_scene;
-    config.depth_scale = FLAGS_synth_depth_scale;
-    config.depth_noise = FLAGS_synth_depth_noise;
-    config.color_noise = FLAGS_synth_color_noise;
-    config.train.min_distance_mm = FLAGS_synth_min_distance_mm;
-    config.train.max_distance_mm = FLAGS_synth_max_distance_mm;
-    config.test.targets_per_scene = FLAGS_synth_targets_per_scene;
-    config.test.distractors_per_scene = FLAGS_synth_distractors_per_scene;
-    config.test.min_camera_distance_mm = FLAGS_synth_min_camera_distance_mm;
-    config.test.max_camera_distance_mm = FLAGS_synth_max_camera_distance_mm;
-    config.test.min_elevation_deg = FLAGS_synth_min_elevation_deg;
-    config.test.max_elevation_deg = FLAGS_synth_max_elevation_deg;
-    config.test.occlusion_level = FLAGS_synth_occlusion_level;
-    config.num_threads = FLAGS_synth_num_threads;
-    config.show_progress = true;
+namespace {
 
-    std::printf("posesynth_generate, seed %llu\n%s\n",
-                static_cast<unsigned long long>(FLAGS_synth_seed),
-                gflags::CommandlineFlagsIntoString().c_str());
-    std::fflush(stdout);
-    const posesynth::Rng rng(FLAGS_synth_seed);
-    const std::string split_name = FLAGS_synth_split_name.empty()
-                                       ? FLAGS_synth_split
-                                       : FLAGS_synth_split_name;
-    const posesynth::GenerationSummary summary =
-        FLAGS_synth_split == "train"
-            ? posesynth::GenerateTrainSplit(config, FLAGS_synth_output_dir, rng,
-                                            split_name)
-            : posesynth::GenerateTestSplit(config, FLAGS_synth_output_dir, rng,
-                                           split_name);
-    Report(summary, FLAGS_synth_output_dir, split_name, FLAGS_synth_seed);
-  } catch (const posesynth::Error& e) {
-    std::cerr << "posesynth_generate: " << e.what() << "\n";
-    return 1;
+// Generates the split the flags describe.
+int Run() {
+  if (FLAGS_synth_output_dir.empty()) {
+    throw posesynth::Error("--synth_output_dir is required");
   }
+  if (FLAGS_synth_split != "train" && FLAGS_synth_split != "test") {
+    throw posesynth::Error("--synth_split must be train or test, not '" +
+                           FLAGS_synth_split + "'");
+  }
+  posesynth::GeneratorConfig config;
+  config.models_root = FLAGS_synth_models_root;
+  config.obj_ids = ParseIds(FLAGS_synth_obj_ids);
+  config.distractor_roots = SplitList(FLAGS_synth_distractor_roots);
+  config.num_primitives = FLAGS_synth_num_primitives;
+  config.max_render_triangles = FLAGS_synth_max_render_triangles;
+  config.camera =
+      posesynth::KinectCamera(FLAGS_synth_width, FLAGS_synth_height);
+  config.num_scenes = FLAGS_synth_num_scenes;
+  config.images_per_scene = FLAGS_synth_images_per_scene;
+  config.depth_scale = FLAGS_synth_depth_scale;
+  config.depth_noise = FLAGS_synth_depth_noise;
+  config.color_noise = FLAGS_synth_color_noise;
+  config.train.min_distance_mm = FLAGS_synth_min_distance_mm;
+  config.train.max_distance_mm = FLAGS_synth_max_distance_mm;
+  config.test.targets_per_scene = FLAGS_synth_targets_per_scene;
+  config.test.distractors_per_scene = FLAGS_synth_distractors_per_scene;
+  config.test.min_camera_distance_mm = FLAGS_synth_min_camera_distance_mm;
+  config.test.max_camera_distance_mm = FLAGS_synth_max_camera_distance_mm;
+  config.test.min_elevation_deg = FLAGS_synth_min_elevation_deg;
+  config.test.max_elevation_deg = FLAGS_synth_max_elevation_deg;
+  config.test.occlusion_level = FLAGS_synth_occlusion_level;
+  config.num_threads = FLAGS_synth_num_threads;
+  config.show_progress = true;
+
+  std::printf("posesynth_generate, seed %llu\n%s\n",
+              static_cast<unsigned long long>(FLAGS_synth_seed),
+              gflags::CommandlineFlagsIntoString().c_str());
+  std::fflush(stdout);
+  const posesynth::Rng rng(FLAGS_synth_seed);
+  const std::string split_name = FLAGS_synth_split_name.empty()
+                                     ? FLAGS_synth_split
+                                     : FLAGS_synth_split_name;
+  const posesynth::GenerationSummary summary =
+      FLAGS_synth_split == "train"
+          ? posesynth::GenerateTrainSplit(config, FLAGS_synth_output_dir, rng,
+                                          split_name)
+          : posesynth::GenerateTestSplit(config, FLAGS_synth_output_dir, rng,
+                                         split_name);
+  Report(summary, FLAGS_synth_output_dir, split_name, FLAGS_synth_seed);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return posesynth::RunApp(
+      "posesynth_generate",
+      "Writes a synthetic BOP dataset: --synth_split=train (each object alone "
+      "over clutter) or test (cluttered, occluded table scenes).",
+      argc, argv, Run);
 }

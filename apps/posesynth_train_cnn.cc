@@ -241,13 +241,8 @@ int Run() {
 }  // namespace posesynth
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
-      "Trains the CNN energy of Krull et al. 2015 by maximum likelihood.");
-  posesynth::ParseAppFlags(&argc, &argv);
-  try {
-    return posesynth::Run();
-  } catch (const posesynth::Error& error) {
-    std::cerr << "posesynth_train_cnn: " << error.what() << std::endl;
-    return 1;
-  }
+  return posesynth::RunApp(
+      "posesynth_train_cnn",
+      "Trains the CNN energy of Krull et al. 2015 by maximum likelihood.", argc,
+      argv, [] { return posesynth::Run(); });
 }

@@ -245,14 +245,9 @@ int Run() {
 }  // namespace posesynth
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
+  return posesynth::RunApp(
+      "posesynth_train_forest",
       "trains the object-coordinate forest of Brachmann et al. 2014 on a BOP "
-      "train split and evaluates it on a held-out split");
-  posesynth::ParseAppFlags(&argc, &argv);
-  try {
-    return posesynth::Run();
-  } catch (const posesynth::Error& error) {
-    std::cerr << "posesynth_train_forest: " << error.what() << "\n";
-    return 1;
-  }
+      "train split and evaluates it on a held-out split",
+      argc, argv, [] { return posesynth::Run(); });
 }

@@ -210,13 +210,8 @@ int Run() {
 }  // namespace posesynth
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage(
-      "posesynth_tune_energy --dataset=ROOT --forest=FILE [--split=test]");
-  posesynth::ParseAppFlags(&argc, &argv);
-  try {
-    return posesynth::Run();
-  } catch (const posesynth::Error& error) {
-    std::fprintf(stderr, "posesynth_tune_energy: %s\n", error.what());
-    return 1;
-  }
+  return posesynth::RunApp(
+      "posesynth_tune_energy",
+      "posesynth_tune_energy --dataset=ROOT --forest=FILE [--split=test]", argc,
+      argv, [] { return posesynth::Run(); });
 }
