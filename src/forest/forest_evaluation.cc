@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 #include <memory>
@@ -97,11 +96,8 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
       for (size_t i = 0; i < frame.gt.size(); ++i) {
         if (frame.gt[i].obj_id != obj_id) continue;
         present = true;
-        char name[64];
-        std::snprintf(name, sizeof(name), "/mask_visib/%06d_%06d.png", im_id,
-                      static_cast<int>(i));
-        const cv::Mat mask =
-            ReadMaskImage(dataset.ScenePath(split, scene_id) + name);
+        const cv::Mat mask = ReadMaskImage(
+            dataset.MaskVisibPath(split, scene_id, im_id, static_cast<int>(i)));
         truth |= mask;
         visible_instance.setTo(static_cast<uint16_t>(i + 1), mask);
       }

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <memory>
 
@@ -15,14 +14,6 @@
 
 namespace posesynth {
 namespace {
-
-std::string MaskVisibPath(const BopDataset& dataset, const std::string& split,
-                          int scene_id, int im_id, int gt_index) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "/mask_visib/%06d_%06d.png", im_id,
-                gt_index);
-  return dataset.ScenePath(split, scene_id) + name;
-}
 
 // Draws up to count of the candidates without replacement (partial
 // Fisher-Yates), in the order drawn; each drawn pixel stands for n / k of
@@ -169,12 +160,11 @@ TrainingSet BuildTrainingSet(const BopDataset& dataset,
         cv::Mat any_visible = cv::Mat::zeros(height, width, CV_8UC1);
         Rng image_rng = rng.Fork(static_cast<uint64_t>(f));
         for (size_t i = 0; i < frame.gt.size(); ++i) {
-          const cv::Mat mask = ReadMaskImage(MaskVisibPath(
-              dataset, options.split, scene_id, im_id, static_cast<int>(i)));
+          const std::string mask_path = dataset.MaskVisibPath(
+              options.split, scene_id, im_id, static_cast<int>(i));
+          const cv::Mat mask = ReadMaskImage(mask_path);
           if (mask.size() != frame.rgb.size()) {
-            throw Error(MaskVisibPath(dataset, options.split, scene_id, im_id,
-                                      static_cast<int>(i)) +
-                        ": size differs from the colour image");
+            throw Error(mask_path + ": size differs from the colour image");
           }
           any_visible |= mask;
           const auto index = object_index.find(frame.gt[i].obj_id);

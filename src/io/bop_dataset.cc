@@ -55,6 +55,12 @@ std::string BopDataset::ScenePath(const std::string& split,
   return root_ + "/" + split + "/" + Id6(scene_id);
 }
 
+std::string BopDataset::MaskVisibPath(const std::string& split, int scene_id,
+                                      int im_id, int gt_index) const {
+  return ScenePath(split, scene_id) + "/mask_visib/" + Id6(im_id) + "_" +
+         Id6(gt_index) + ".png";
+}
+
 std::string BopDataset::ModelPath(int obj_id) const {
   return root_ + "/models/obj_" + Id6(obj_id) + ".ply";
 }

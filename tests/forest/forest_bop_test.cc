@@ -95,10 +95,8 @@ TEST_F(ForestBopTest, TrainingPixelsAreLabelledObjectsAndBackground) {
     const FeatureImage& image = training_set_->images[f];
     cv::Mat visible = cv::Mat::zeros(frame.rgb.size(), CV_8UC1);
     for (size_t i = 0; i < frame.gt.size(); ++i) {
-      char name[64];
-      std::snprintf(name, sizeof(name), "/mask_visib/%06d_%06d.png", im_id,
-                    static_cast<int>(i));
-      visible |= ReadMaskImage(dataset.ScenePath("train", scene_id) + name);
+      visible |= ReadMaskImage(
+          dataset.MaskVisibPath("train", scene_id, im_id, static_cast<int>(i)));
     }
     int background_pixels = 0;
     for (int y = 0; y < image.height(); ++y) {

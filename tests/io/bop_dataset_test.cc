@@ -61,6 +61,8 @@ TEST(BopDatasetTest, ModelsPreferModelsEvalForMetrics) {
   const BopDataset dataset(kLmo);
   EXPECT_EQ(dataset.ModelPath(1), kLmo + "/models/obj_000001.ply");
   EXPECT_EQ(dataset.EvalModelPath(1), kLmo + "/models_eval/obj_000001.ply");
+  EXPECT_EQ(dataset.MaskVisibPath("test", 2, 1071, 3),
+            kLmo + "/test/000002/mask_visib/001071_000003.png");
   EXPECT_EQ(dataset.models_info().size(), 8u);
 
   const ObjectModel model = dataset.LoadModel(1);

@@ -53,6 +53,10 @@ class BopDataset {
 
   const std::string& root() const { return root_; }
   std::string ScenePath(const std::string& split, int scene_id) const;
+  // <scene>/mask_visib/<im_id>_<gt_index>.png: the visible mask of the
+  // gt_index-th instance of scene_gt.json's entry for im_id.
+  std::string MaskVisibPath(const std::string& split, int scene_id, int im_id,
+                            int gt_index) const;
   std::string ModelPath(int obj_id) const;      // models/obj_XXXXXX.ply
   std::string EvalModelPath(int obj_id) const;  // models_eval/ if present
 
