@@ -16,6 +16,7 @@
 #include "posesynth/core/camera.h"
 #include "posesynth/core/pose.h"
 #include "posesynth/core/rng.h"
+#include "posesynth/core/se3.h"
 #include "posesynth/energy/energy.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/render/renderer.h"
@@ -77,6 +78,21 @@ inline Pose TestTruthPose() {
        Eigen::AngleAxisd(2.2, Eigen::Vector3d::UnitX()))
           .toRotationMatrix();
   return Pose(rotation, Eigen::Vector3d(25.0, -15.0, 650.0));
+}
+
+// A start for the refinement tests: truth rotated by angle_deg about a
+// random axis (applied on the left, in the camera frame) and moved by
+// offset_mm in a random direction.
+inline Pose PerturbedPose(const Pose& truth, double angle_deg, double offset_mm,
+                          Rng* rng) {
+  const Eigen::Vector3d axis =
+      Eigen::Vector3d(rng->Gaussian(), rng->Gaussian(), rng->Gaussian())
+          .normalized();
+  const Eigen::Vector3d direction =
+      Eigen::Vector3d(rng->Gaussian(), rng->Gaussian(), rng->Gaussian())
+          .normalized();
+  return Pose(SO3Exp(angle_deg * M_PI / 180.0 * axis) * truth.rotation(),
+              truth.translation_mm() + offset_mm * direction);
 }
 
 inline SyntheticFrame MakeSyntheticFrame(const SyntheticFrameOptions& options,

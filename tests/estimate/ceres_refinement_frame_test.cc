@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "../energy/synthetic_frame_testing.h"
-#include "posesynth/core/se3.h"
 #include "posesynth/energy/brachmann_energy.h"
 #include "posesynth/estimate/ceres_refinement.h"
+#include "posesynth/eval/pose_errors.h"
 
 namespace posesynth {
 namespace {
@@ -13,13 +13,6 @@ namespace {
 using testing::MakeSyntheticFrame;
 using testing::SyntheticFrame;
 using testing::SyntheticFrameOptions;
-
-double AddMm(const Mesh& mesh, const Pose& a, const Pose& b) {
-  double sum = 0.0;
-  for (const Eigen::Vector3f& v : mesh.vertices_mm)
-    sum += (a * v.cast<double>() - b * v.cast<double>()).norm();
-  return sum / mesh.vertices_mm.size();
-}
 
 // On a rendered frame (LM-O model, a partial occluder, noisy depth, 30%
 // outlier coordinates), the Ceres stage with Brachmann's energy descends from
@@ -39,24 +32,17 @@ TEST(CeresRefinementFrameTest, LowersEnergyAndAddFromFiveDegreesTenMm) {
   options.max_iterations = 10;
   options.max_energy_evaluations = 150;
   const CeresRefinement refinement(options);
+  const PoseErrors errors(frame.model);
   Rng rng(5);
   double add_before_sum = 0.0, add_after_sum = 0.0;
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d axis =
-        Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian())
-            .normalized();
-    const Eigen::Vector3d direction =
-        Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian())
-            .normalized();
-    const Pose start(SO3Exp(5.0 * M_PI / 180.0 * axis) * frame.truth.rotation(),
-                     frame.truth.translation_mm() + 10.0 * direction);
+    const Pose start = testing::PerturbedPose(frame.truth, 5.0, 10.0, &rng);
     const ScoredPose scored{start, energy.Evaluate(observation, start)};
     energy.ResetCost();
     const CeresRefinementResult result =
         refinement.Refine(observation, energy, scored);
-    const double add_before = AddMm(frame.model.mesh, start, frame.truth);
-    const double add_after =
-        AddMm(frame.model.mesh, result.pose.pose, frame.truth);
+    const double add_before = errors.AddMm(start, frame.truth);
+    const double add_after = errors.AddMm(result.pose.pose, frame.truth);
     EXPECT_TRUE(result.improved)
         << "start " << k << ": " << result.solver_report;
     EXPECT_LT(result.pose.energy, scored.energy) << "start " << k;

@@ -4,9 +4,9 @@
 
 #include "../energy/synthetic_frame_testing.h"
 #include "posesynth/core/error.h"
-#include "posesynth/core/se3.h"
 #include "posesynth/energy/brachmann_energy.h"
 #include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/eval/pose_errors.h"
 
 namespace posesynth {
 namespace {
@@ -14,16 +14,6 @@ namespace {
 using testing::MakeSyntheticFrame;
 using testing::SyntheticFrame;
 using testing::SyntheticFrameOptions;
-
-// ADD (Hinterstoisser et al. 2012): mean distance of the model's vertices
-// under the two poses.
-double AddMm(const Mesh& mesh, const Pose& a, const Pose& b) {
-  double sum = 0.0;
-  for (const Eigen::Vector3f& v : mesh.vertices_mm) {
-    sum += (a * v.cast<double>() - b * v.cast<double>()).norm();
-  }
-  return sum / mesh.vertices_mm.size();
-}
 
 SyntheticFrame LightlyOccludedFrame(uint64_t seed) {
   SyntheticFrameOptions options;
@@ -41,21 +31,15 @@ TEST(InlierRefinementTest, ReducesTheAddErrorFromFiveDegreesTenMillimetres) {
   BrachmannEnergy energy((BrachmannEnergyConfig()));
   InlierRefinement refinement((RefinementConfig()));
   const Observation observation = frame.observation();
+  const PoseErrors errors(frame.model);
   Rng rng(2);
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Vector3d axis =
-        Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian())
-            .normalized();
-    const Eigen::Vector3d direction =
-        Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian())
-            .normalized();
-    const Pose start(SO3Exp(5.0 * M_PI / 180.0 * axis) * frame.truth.rotation(),
-                     frame.truth.translation_mm() + 10.0 * direction);
+    const Pose start = testing::PerturbedPose(frame.truth, 5.0, 10.0, &rng);
     const ScoredPose hypothesis{start, energy.Evaluate(observation, start)};
     const ScoredPose refined =
         refinement.RefineOne(observation, energy, hypothesis);
-    const double add_before = AddMm(frame.model.mesh, start, frame.truth);
-    const double add_after = AddMm(frame.model.mesh, refined.pose, frame.truth);
+    const double add_before = errors.AddMm(start, frame.truth);
+    const double add_after = errors.AddMm(refined.pose, frame.truth);
     EXPECT_LT(add_after, 0.5 * add_before) << "start " << k;
     EXPECT_LT(add_after, 0.1 * frame.model.info.diameter_mm) << "start " << k;
     EXPECT_LT(refined.energy, hypothesis.energy);

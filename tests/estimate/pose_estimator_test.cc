@@ -5,6 +5,7 @@
 #include "../energy/synthetic_frame_testing.h"
 #include "posesynth/core/error.h"
 #include "posesynth/energy/brachmann_energy.h"
+#include "posesynth/eval/pose_errors.h"
 
 namespace posesynth {
 namespace {
@@ -12,14 +13,6 @@ namespace {
 using testing::MakeSyntheticFrame;
 using testing::SyntheticFrame;
 using testing::SyntheticFrameOptions;
-
-double AddMm(const Mesh& mesh, const Pose& a, const Pose& b) {
-  double sum = 0.0;
-  for (const Eigen::Vector3f& v : mesh.vertices_mm) {
-    sum += (a * v.cast<double>() - b * v.cast<double>()).norm();
-  }
-  return sum / mesh.vertices_mm.size();
-}
 
 // A lightly occluded object (the driller partly behind the ape) with exact
 // predictions of which 40% of the pixels carry outlier coordinates, and a
@@ -52,7 +45,7 @@ TEST(PoseEstimatorTest, FindsTheLightlyOccludedObject) {
   PoseEstimator estimator(SmallConfig("inlier"), energy);
   Rng rng(5);
   const EstimateResult result = estimator.Estimate(frame.observation(), rng);
-  EXPECT_LT(AddMm(frame.model.mesh, result.estimate.pose, frame.truth),
+  EXPECT_LT(PoseErrors(frame.model).AddMm(result.estimate.pose, frame.truth),
             0.1 * frame.model.info.diameter_mm);
   EXPECT_EQ(result.stats.num_hypotheses, 60);
   EXPECT_GT(result.stats.energy_evaluations, 60);
