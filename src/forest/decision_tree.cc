@@ -32,6 +32,83 @@ struct SplitCandidate {
   float threshold = 0.0f;
 };
 
+// The best threshold of one feature at a node: the thresholds are the
+// responses of the node's pixels at threshold_samples, and the gain G of
+// each is computed from a histogram of responses over the sorted thresholds
+// (bucket b holds the pixels with b thresholds <= response; such a pixel
+// goes left, response < t_j, exactly for the thresholds j >= b). Holds the
+// scratch memory of one thread.
+class SplitScorer {
+ public:
+  SplitScorer(const std::vector<int>& local_labels,
+              const std::vector<int>& parent_counts, double parent_entropy,
+              int min_samples, int num_thresholds)
+      : local_(local_labels),
+        parent_counts_(parent_counts),
+        parent_entropy_(parent_entropy),
+        min_samples_(min_samples),
+        thresholds_(num_thresholds),
+        left_counts_(parent_counts.size()) {}
+
+  SplitCandidate Best(const float* responses, const int* threshold_samples) {
+    const int n = static_cast<int>(local_.size());
+    const int num_local = static_cast<int>(parent_counts_.size());
+    const int num_thresholds = static_cast<int>(thresholds_.size());
+    for (int k = 0; k < num_thresholds; ++k) {
+      thresholds_[k] = responses[threshold_samples[k]];
+    }
+    std::sort(thresholds_.begin(), thresholds_.end());
+    const int num_unique =
+        static_cast<int>(std::unique(thresholds_.begin(), thresholds_.end()) -
+                         thresholds_.begin());
+    histogram_.assign(static_cast<size_t>(num_unique + 1) * num_local, 0);
+    bucket_sizes_.assign(num_unique + 1, 0);
+    for (int i = 0; i < n; ++i) {
+      const int b = static_cast<int>(
+          std::upper_bound(thresholds_.begin(),
+                           thresholds_.begin() + num_unique, responses[i]) -
+          thresholds_.begin());
+      ++histogram_[b * num_local + local_[i]];
+      ++bucket_sizes_[b];
+    }
+    std::fill(left_counts_.begin(), left_counts_.end(), 0);
+    int num_left = 0;
+    SplitCandidate best;
+    for (int j = 0; j < num_unique; ++j) {
+      const int* bucket = &histogram_[j * num_local];
+      for (int c = 0; c < num_local; ++c) left_counts_[c] += bucket[c];
+      num_left += bucket_sizes_[j];
+      const int num_right = n - num_left;
+      if (num_left < min_samples_ || num_right < min_samples_) continue;
+      double left_sum = 0.0, right_sum = 0.0;
+      for (int c = 0; c < num_local; ++c) {
+        const int l = left_counts_[c];
+        const int r = parent_counts_[c] - l;
+        if (l > 1) left_sum += l * std::log(static_cast<double>(l));
+        if (r > 1) right_sum += r * std::log(static_cast<double>(r));
+      }
+      const double gain = (parent_entropy_ - ScaledEntropy(num_left, left_sum) -
+                           ScaledEntropy(num_right, right_sum)) /
+                          n;
+      if (gain > best.gain) {
+        best.gain = gain;
+        best.threshold = thresholds_[j];
+      }
+    }
+    return best;
+  }
+
+ private:
+  const std::vector<int>& local_;
+  const std::vector<int>& parent_counts_;
+  const double parent_entropy_;
+  const int min_samples_;
+  std::vector<float> thresholds_;
+  std::vector<int> left_counts_;
+  std::vector<int> histogram_;
+  std::vector<int> bucket_sizes_;
+};
+
 class TreeBuilder {
  public:
   TreeBuilder(const TrainingSet& training_set,
@@ -100,6 +177,57 @@ class TreeBuilder {
                             image.DepthMm(pixel.x, pixel.y));
   }
 
+  // The best threshold and gain of every feature at the node of the n =
+  // local.size() pixels order_[begin, begin + n).
+  std::vector<SplitCandidate> ScoreFeatures(
+      int begin, const std::vector<PixelPairFeature>& features,
+      const std::vector<int>& threshold_samples, const std::vector<int>& local,
+      const std::vector<int>& parent_counts, double parent_entropy) const {
+    const int n = static_cast<int>(local.size());
+    const int num_features = static_cast<int>(features.size());
+    const int num_thresholds = parameters_.thresholds_per_feature;
+    const int min_samples = parameters_.min_samples_per_node;
+    // Responses are computed for a block of features at a time, pixel-major
+    // in tiles of kTilePixels: the probes of all the block's features around
+    // one pixel fall in the same few kB of its image, which stay in cache,
+    // where feature-major order would stream every image through the cache
+    // once per feature. A block holds at most kMaxBlockResponses responses.
+    constexpr int kTilePixels = 64;
+    constexpr int64_t kMaxBlockResponses = int64_t{1} << 24;  // 64 MB
+    const int block = static_cast<int>(std::clamp<int64_t>(
+        kMaxBlockResponses / n, 1, static_cast<int64_t>(num_features)));
+    std::vector<float> responses(static_cast<size_t>(block) * n);
+    std::vector<SplitCandidate> candidates(num_features);
+    const bool parallel =
+        static_cast<int64_t>(n) * num_features > 20000 && num_threads_ > 1;
+    for (int first = 0; first < num_features; first += block) {
+      const int count = std::min(block, num_features - first);
+#pragma omp parallel num_threads(num_threads_) if (parallel)
+      {
+#pragma omp for schedule(static)
+        for (int tile = 0; tile < n; tile += kTilePixels) {
+          const int tile_end = std::min(n, tile + kTilePixels);
+          for (int k = 0; k < count; ++k) {
+            float* feature_responses = &responses[static_cast<size_t>(k) * n];
+            for (int i = tile; i < tile_end; ++i) {
+              feature_responses[i] =
+                  Response(features[first + k], order_[begin + i]);
+            }
+          }
+        }
+        SplitScorer scorer(local, parent_counts, parent_entropy, min_samples,
+                           num_thresholds);
+#pragma omp for schedule(dynamic, 4)
+        for (int k = 0; k < count; ++k) {
+          const int f = first + k;
+          candidates[f] = scorer.Best(&responses[static_cast<size_t>(k) * n],
+                                      &threshold_samples[f * num_thresholds]);
+        }
+      }
+    }
+    return candidates;
+  }
+
   int BuildNode(int begin, int end, int depth) {
     const int node_id = static_cast<int>(nodes_.size());
     nodes_.emplace_back();
@@ -143,68 +271,9 @@ class TreeBuilder {
     const double parent_entropy =
         ScaledEntropy(n, SumCLogC(parent_counts.data(), num_local));
 
-    std::vector<SplitCandidate> candidates(num_features);
-    const bool parallel =
-        static_cast<int64_t>(n) * num_features > 20000 && num_threads_ > 1;
-#pragma omp parallel num_threads(num_threads_) if (parallel)
-    {
-      std::vector<float> responses(n);
-      std::vector<float> thresholds(num_thresholds);
-      std::vector<int> histogram;
-      std::vector<int> left_counts(num_local);
-      std::vector<int> bucket_sizes;
-#pragma omp for schedule(dynamic, 8)
-      for (int f = 0; f < num_features; ++f) {
-        for (int i = 0; i < n; ++i) {
-          responses[i] = Response(features[f], order_[begin + i]);
-        }
-        for (int k = 0; k < num_thresholds; ++k) {
-          thresholds[k] = responses[threshold_samples[f * num_thresholds + k]];
-        }
-        std::sort(thresholds.begin(), thresholds.end());
-        const int num_unique =
-            static_cast<int>(std::unique(thresholds.begin(), thresholds.end()) -
-                             thresholds.begin());
-        // Bucket b holds the pixels with b thresholds <= response; such a
-        // pixel goes left (response < t_j) exactly for the thresholds j >= b.
-        histogram.assign(static_cast<size_t>(num_unique + 1) * num_local, 0);
-        bucket_sizes.assign(num_unique + 1, 0);
-        for (int i = 0; i < n; ++i) {
-          const int b = static_cast<int>(
-              std::upper_bound(thresholds.begin(),
-                               thresholds.begin() + num_unique, responses[i]) -
-              thresholds.begin());
-          ++histogram[b * num_local + local[i]];
-          ++bucket_sizes[b];
-        }
-        std::fill(left_counts.begin(), left_counts.end(), 0);
-        int num_left = 0;
-        SplitCandidate best;
-        for (int j = 0; j < num_unique; ++j) {
-          const int* bucket = &histogram[j * num_local];
-          for (int c = 0; c < num_local; ++c) left_counts[c] += bucket[c];
-          num_left += bucket_sizes[j];
-          const int num_right = n - num_left;
-          if (num_left < min_samples || num_right < min_samples) continue;
-          double left_sum = 0.0, right_sum = 0.0;
-          for (int c = 0; c < num_local; ++c) {
-            const int l = left_counts[c];
-            const int r = parent_counts[c] - l;
-            if (l > 1) left_sum += l * std::log(static_cast<double>(l));
-            if (r > 1) right_sum += r * std::log(static_cast<double>(r));
-          }
-          const double gain =
-              (parent_entropy - ScaledEntropy(num_left, left_sum) -
-               ScaledEntropy(num_right, right_sum)) /
-              n;
-          if (gain > best.gain) {
-            best.gain = gain;
-            best.threshold = thresholds[j];
-          }
-        }
-        candidates[f] = best;
-      }
-    }
+    const std::vector<SplitCandidate> candidates =
+        ScoreFeatures(begin, features, threshold_samples, local, parent_counts,
+                      parent_entropy);
 
     int best_feature = -1;
     for (int f = 0; f < num_features; ++f) {

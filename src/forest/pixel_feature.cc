@@ -28,17 +28,6 @@ bool FeatureImage::HasDepth(int x, int y) const {
   return std::isfinite(depth) && depth > 0.0f;
 }
 
-float FeatureImage::ProbeDepthMm(int x, int y) const {
-  if (x < 0 || y < 0 || x >= width_ || y >= height_) return kBackgroundDepthMm;
-  const float depth = depth_row(y)[x];
-  return (std::isfinite(depth) && depth > 0.0f) ? depth : kBackgroundDepthMm;
-}
-
-float FeatureImage::ProbeColor(int x, int y, int channel) const {
-  if (x < 0 || y < 0 || x >= width_ || y >= height_) return 0.0f;
-  return bgr_.ptr<uint8_t>(y)[3 * x + channel];
-}
-
 PixelPairFeature PixelPairFeature::Random(double max_offset_pxm, Rng* rng) {
   PixelPairFeature feature;
   feature.type = rng->UniformInt(0, 1) == 0 ? Type::kDepth : Type::kColor;
@@ -51,25 +40,6 @@ PixelPairFeature PixelPairFeature::Random(double max_offset_pxm, Rng* rng) {
         static_cast<float>(rng->Uniform(-max_offset_pxm, max_offset_pxm));
   }
   return feature;
-}
-
-float PixelPairFeature::Response(const FeatureImage& image, int x, int y,
-                                 float depth_mm) const {
-  // d / D(p) with D in metres: the probe offset in pixels.
-  const float inverse_depth_m = 1000.0f / depth_mm;
-  const int x1 =
-      x + static_cast<int>(std::floor(offset1_pxm[0] * inverse_depth_m + 0.5f));
-  const int y1 =
-      y + static_cast<int>(std::floor(offset1_pxm[1] * inverse_depth_m + 0.5f));
-  const int x2 =
-      x + static_cast<int>(std::floor(offset2_pxm[0] * inverse_depth_m + 0.5f));
-  const int y2 =
-      y + static_cast<int>(std::floor(offset2_pxm[1] * inverse_depth_m + 0.5f));
-  if (type == Type::kDepth) {
-    return image.ProbeDepthMm(x1, y1) - image.ProbeDepthMm(x2, y2);
-  }
-  return image.ProbeColor(x1, y1, channel1) -
-         image.ProbeColor(x2, y2, channel2);
 }
 
 }  // namespace posesynth

@@ -1,11 +1,18 @@
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
 
 #include "posesynth/core/rng.h"
 
 namespace posesynth {
+
+// Depth read by probes that leave the image or hit a pixel without depth:
+// Brachmann et al. 2014 (Sec. 3.1, following Shotton et al. 2011) treat such
+// probes as background far behind every object; 10 m is the renderer's far
+// plane.
+inline constexpr float kBackgroundDepthMm = 10000.0f;
 
 // An RGB-D image as the forest's features read it: colour CV_8UC3 (BGR) and
 // depth CV_32FC1 in mm (0 or not finite = no depth), of the same size.
@@ -19,10 +26,19 @@ class FeatureImage {
   int height() const { return height_; }
   // The depth a feature probe reads at (x, y): the measured depth in mm, or
   // kBackgroundDepthMm outside the image and where nothing was measured.
-  float ProbeDepthMm(int x, int y) const;
+  float ProbeDepthMm(int x, int y) const {
+    if (x < 0 || y < 0 || x >= width_ || y >= height_) {
+      return kBackgroundDepthMm;
+    }
+    const float depth = depth_row(y)[x];
+    return (std::isfinite(depth) && depth > 0.0f) ? depth : kBackgroundDepthMm;
+  }
   // The colour a probe reads: channel c (0 = B, 1 = G, 2 = R) in [0, 255],
   // or 0 (black) outside the image.
-  float ProbeColor(int x, int y, int channel) const;
+  float ProbeColor(int x, int y, int channel) const {
+    if (x < 0 || y < 0 || x >= width_ || y >= height_) return 0.0f;
+    return bgr_.ptr<uint8_t>(y)[3 * x + channel];
+  }
   // The depth of pixel (x, y) itself, 0 when it has none (x, y inside).
   float DepthMm(int x, int y) const { return depth_row(y)[x]; }
   bool HasDepth(int x, int y) const;
@@ -38,12 +54,6 @@ class FeatureImage {
   int width_ = 0;
   int height_ = 0;
 };
-
-// Depth read by probes that leave the image or hit a pixel without depth:
-// Brachmann et al. 2014 (Sec. 3.1, following Shotton et al. 2011) treat such
-// probes as background far behind every object; 10 m is the renderer's far
-// plane.
-inline constexpr float kBackgroundDepthMm = 10000.0f;
 
 // A depth-normalised pixel-pair test of Brachmann et al. 2014, Sec. 3.1. With
 // D(p) the depth of pixel p in metres and offsets d1, d2 in pixel * metre,
@@ -64,8 +74,26 @@ struct PixelPairFeature {
   // offset coordinate uniform in [-max_offset_pxm, max_offset_pxm].
   static PixelPairFeature Random(double max_offset_pxm, Rng* rng);
 
-  // f(p) at pixel (x, y), whose depth depth_mm must be positive.
-  float Response(const FeatureImage& image, int x, int y, float depth_mm) const;
+  // f(p) at pixel (x, y), whose depth depth_mm must be positive. Inline:
+  // the forest's training and prediction evaluate it billions of times.
+  float Response(const FeatureImage& image, int x, int y,
+                 float depth_mm) const {
+    // d / D(p) with D in metres: the probe offset in pixels.
+    const float inverse_depth_m = 1000.0f / depth_mm;
+    const int x1 = x + static_cast<int>(
+                           std::floor(offset1_pxm[0] * inverse_depth_m + 0.5f));
+    const int y1 = y + static_cast<int>(
+                           std::floor(offset1_pxm[1] * inverse_depth_m + 0.5f));
+    const int x2 = x + static_cast<int>(
+                           std::floor(offset2_pxm[0] * inverse_depth_m + 0.5f));
+    const int y2 = y + static_cast<int>(
+                           std::floor(offset2_pxm[1] * inverse_depth_m + 0.5f));
+    if (type == Type::kDepth) {
+      return image.ProbeDepthMm(x1, y1) - image.ProbeDepthMm(x2, y2);
+    }
+    return image.ProbeColor(x1, y1, channel1) -
+           image.ProbeColor(x2, y2, channel2);
+  }
 };
 
 }  // namespace posesynth
