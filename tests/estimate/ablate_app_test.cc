@@ -146,6 +146,7 @@ class AblateAppTest : public ::testing::Test {
         for (const auto& gt : dataset.LoadFrame("test", scene_id, im_id).gt)
           if (gt.obj_id == kObjId) ++*num_instances_;
   }
+  static void TearDownTestSuite() { fs::remove_all(*dir_); }
 
   static std::string Flags() {
     return "--ablate_dataset=" + *dir_ + "/dataset --ablate_forest=" + *dir_ +

@@ -68,6 +68,7 @@ class ForestBopTest : public ::testing::Test {
     parameters.max_offset_pxm = 5.0;
     *forest_ = Forest::Train(*training_set_, parameters, 4, 2, false);
   }
+  static void TearDownTestSuite() { std::filesystem::remove_all(*root_); }
 
   static inline std::string* root_ = new std::string();
   static inline TrainingSet* training_set_ = new TrainingSet();
