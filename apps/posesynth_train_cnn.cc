@@ -185,7 +185,9 @@ int Run() {
   auto validator = [&]() {
     int correct = 0;
     Rng validation_rng = Rng(FLAGS_cnn_seed).Fork(1);
-    for (size_t i = 0; i < val_images.size(); ++i) {
+    ProgressBar progress(static_cast<int64_t>(val_images.size()), "validating",
+                         "img");
+    for (size_t i = 0; i < val_images.size(); ++i, progress.Advance()) {
       Rng rng = validation_rng.Fork(i);
       try {
         const Pose estimate =
