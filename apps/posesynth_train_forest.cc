@@ -2,7 +2,7 @@
 // et al. 2014 on the train split of a BOP dataset, saves it, prints and
 // writes training statistics and the accuracy on a held-out split (JSON),
 // and with --forest_visualize writes probability and object-coordinate PNGs
-// (Krull et al. 2015, Fig. 2b).
+// (Krull et al. 2015, Fig. 2b) beside the ground-truth coordinates.
 //
 //   posesynth_train_forest --flagfile=configs/small.flags
 //       --forest_dataset=/tmp/lmo_synth --forest_output=/tmp/forest.bin
@@ -15,6 +15,8 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -27,6 +29,7 @@
 #include "posesynth/forest/forest_training_data.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/image_io.h"
+#include "posesynth/render/renderer.h"
 
 DEFINE_string(forest_dataset, "", "BOP dataset root (required)");
 DEFINE_string(forest_obj_ids, "",
@@ -97,14 +100,46 @@ ForestParameters ParametersFromFlags() {
   return p;
 }
 
+// The rendered ground-truth coordinates of the frame's instances: what the
+// predicted coordinate images should look like (object_coordinates_mm; the
+// label image says which instance, 1 + index in frame.gt, is in front).
+RenderOutput RenderTruth(const BopDataset& dataset, const Frame& frame,
+                         std::unique_ptr<Renderer>* renderer,
+                         std::map<int, int>* mesh_ids) {
+  if (!*renderer) {
+    *renderer = std::make_unique<Renderer>(frame.rgb.cols, frame.rgb.rows);
+  }
+  std::vector<RenderObject> objects;
+  for (size_t i = 0; i < frame.gt.size(); ++i) {
+    const int obj_id = frame.gt[i].obj_id;
+    if (!mesh_ids->count(obj_id)) {
+      const Mesh mesh = dataset.LoadModel(obj_id).mesh;
+      (*mesh_ids)[obj_id] = (*renderer)->AddMesh(
+          FLAGS_forest_max_render_triangles > 0
+              ? Decimate(mesh, FLAGS_forest_max_render_triangles)
+              : mesh);
+    }
+    RenderObject object;
+    object.mesh_id = (*mesh_ids)[obj_id];
+    object.pose = frame.gt[i].pose;
+    object.label = static_cast<uint16_t>(i + 1);
+    objects.push_back(object);
+  }
+  return (*renderer)->Render(frame.camera, objects);
+}
+
 void Visualize(const Forest& forest, const BopDataset& dataset) {
   const std::vector<std::pair<int, int>> frames = SplitImages(
       dataset, FLAGS_forest_eval_split, FLAGS_forest_visualize_images);
+  std::unique_ptr<Renderer> renderer;
+  std::map<int, int> mesh_ids;
   for (const auto& [scene_id, im_id] : frames) {
     const Frame frame =
         dataset.LoadFrame(FLAGS_forest_eval_split, scene_id, im_id);
     const ForestPrediction prediction =
         forest.Predict(frame.rgb, frame.depth_mm, FLAGS_forest_num_threads);
+    const RenderOutput truth =
+        RenderTruth(dataset, frame, &renderer, &mesh_ids);
     char stem[64];
     std::snprintf(stem, sizeof(stem), "/%06d_%06d", scene_id, im_id);
     const std::string base = FLAGS_forest_visualize + stem;
@@ -114,6 +149,16 @@ void Visualize(const Forest& forest, const BopDataset& dataset) {
       const std::string prefix = base + "_obj" + std::to_string(object.obj_id);
       WriteMaskImage(prefix + "_probability.png",
                      ProbabilityImage(object.probability));
+      cv::Mat front = cv::Mat::zeros(truth.label.size(), CV_8UC1);
+      for (size_t i = 0; i < frame.gt.size(); ++i) {
+        if (frame.gt[i].obj_id == object.obj_id) {
+          front |= truth.label == static_cast<uint16_t>(i + 1);
+        }
+      }
+      cv::Mat true_coordinates =
+          CoordinateImage(truth.object_coordinates_mm, forest.objects()[k]);
+      true_coordinates.setTo(cv::Scalar(0, 0, 0), front == 0);
+      WriteColorImage(prefix + "_truth_coordinates.png", true_coordinates);
       for (int t = 0; t < object.num_trees(); ++t) {
         // Coordinates where the object is likely (p > 0.5), as in Fig. 2b.
         cv::Mat coordinates =

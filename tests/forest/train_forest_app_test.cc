@@ -1,0 +1,162 @@
+// End-to-end: the posesynth_train_forest program on a tiny BOP dataset of one
+// real LM-O model, generated at test time. It trains, saves a forest that
+// loads, writes its statistics, and --forest_visualize writes the images of
+// Krull et al. 2015, Fig. 2b beside the ground-truth coordinates; bad input
+// ends with exit code 1 and a message naming the file.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <string>
+
+#include "posesynth/forest/forest.h"
+#include "posesynth/io/bop_dataset.h"
+#include "posesynth/synth/dataset_generator.h"
+
+namespace posesynth {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kApp = POSESYNTH_BINARY_DIR "/posesynth_train_forest";
+constexpr int kObjId = 8;  // LM-O driller
+
+std::string ReadText(const std::string& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+int RunApp(const std::string& arguments, const std::string& log) {
+  const int status =
+      std::system((kApp + " " + arguments + " >" + log + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+class TrainForestAppTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // One directory per process: ctest runs the suite's tests in parallel
+    // processes, each with its own set-up.
+    *dir_ = std::string(POSESYNTH_BINARY_DIR) + "/train_forest_app_test_" +
+            std::to_string(getpid());
+    fs::remove_all(*dir_);
+    GeneratorConfig config;
+    config.models_root = POSESYNTH_SOURCE_DIR "/data/lmo";
+    config.obj_ids = {kObjId};
+    config.num_primitives = 3;
+    config.num_background_textures = 2;
+    config.max_render_triangles = 3000;
+    config.camera = KinectCamera(160, 120);
+    config.num_threads = 2;
+    config.test.distractors_per_scene = 1;
+    config.test.min_camera_distance_mm = 500.0;
+    config.test.max_camera_distance_mm = 700.0;
+    config.test.occlusion_level = 0.2;
+    config.num_scenes = 4;
+    config.images_per_scene = 2;
+    GenerateTestSplit(config, *dir_ + "/dataset", Rng(1), "train");
+    config.num_scenes = 1;
+    config.images_per_scene = 1;
+    GenerateTestSplit(config, *dir_ + "/dataset", Rng(2), "test");
+  }
+  static void TearDownTestSuite() { fs::remove_all(*dir_); }
+
+  static std::string Flags() {
+    return "--forest_dataset=" + *dir_ +
+           "/dataset --forest_num_trees=2 --forest_max_depth=8"
+           " --forest_min_samples_per_node=10 --forest_features_per_node=20"
+           " --forest_max_offset_pxm=5 --forest_object_pixels_per_image=200"
+           " --forest_background_pixels_per_image=200"
+           " --forest_max_render_triangles=3000 --forest_num_threads=2";
+  }
+
+  static inline std::string* dir_ = new std::string();
+};
+
+TEST_F(TrainForestAppTest, TrainsSavesAndVisualisesBesideTheTruth) {
+  const std::string forest_path = *dir_ + "/forest.bin";
+  const std::string png_dir = *dir_ + "/png";
+  const std::string log = *dir_ + "/log.txt";
+  ASSERT_EQ(RunApp(Flags() + " --forest_output=" + forest_path +
+                       " --forest_visualize=" + png_dir +
+                       " --forest_visualize_images=1",
+                   log),
+            0)
+      << ReadText(log);
+
+  const Forest forest = Forest::Load(forest_path);
+  EXPECT_EQ(forest.trees().size(), 2u);
+  ASSERT_EQ(forest.objects().size(), 1u);
+  EXPECT_EQ(forest.objects()[0].obj_id, kObjId);
+  const nlohmann::json stats =
+      nlohmann::json::parse(ReadText(forest_path + ".json"));
+  ASSERT_EQ(stats["evaluation"]["objects"].size(), 1u);
+  EXPECT_EQ(stats["evaluation"]["objects"][0]["obj_id"], kObjId);
+
+  const std::string prefix = png_dir + "/000000_000000_obj8";
+  const cv::Mat probability =
+      cv::imread(prefix + "_probability.png", cv::IMREAD_UNCHANGED);
+  const cv::Mat truth =
+      cv::imread(prefix + "_truth_coordinates.png", cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(probability.empty());
+  ASSERT_FALSE(truth.empty());
+  ASSERT_EQ(probability.size(), cv::Size(160, 120));
+  ASSERT_EQ(truth.size(), cv::Size(160, 120));
+  EXPECT_FALSE(
+      cv::imread(png_dir + "/000000_000000_rgb.png", cv::IMREAD_COLOR).empty());
+
+  // The truth is drawn on the visible pixels of the driller: mask_visib,
+  // which the generator computes from the same rendering (a pixel whose
+  // coordinate is the box corner (0, 0, 0) would be black, hence not ==).
+  const BopDataset dataset(*dir_ + "/dataset");
+  const cv::Mat visible =
+      cv::imread(dataset.MaskVisibPath("test", 0, 0, 0), cv::IMREAD_GRAYSCALE);
+  ASSERT_EQ(dataset.LoadFrame("test", 0, 0).gt[0].obj_id, kObjId);
+  cv::Mat truth_drawn;
+  cv::cvtColor(truth, truth_drawn, cv::COLOR_BGR2GRAY);
+  truth_drawn = truth_drawn > 0;
+  const int visible_pixels = cv::countNonZero(visible);
+  ASSERT_GT(visible_pixels, 100);
+  EXPECT_GE(cv::countNonZero(truth_drawn & visible), 0.95 * visible_pixels);
+  EXPECT_EQ(cv::countNonZero(truth_drawn & (visible == 0)), 0);
+
+  // Each tree's coordinates are drawn only where p > 0.5 (Fig. 2b).
+  for (int t = 0; t < 2; ++t) {
+    const cv::Mat coordinates =
+        cv::imread(prefix + "_tree" + std::to_string(t) + "_coordinates.png",
+                   cv::IMREAD_COLOR);
+    ASSERT_EQ(coordinates.size(), cv::Size(160, 120)) << "tree " << t;
+    cv::Mat drawn;
+    cv::cvtColor(coordinates, drawn, cv::COLOR_BGR2GRAY);
+    EXPECT_EQ(cv::countNonZero((drawn > 0) & (probability <= 127)), 0)
+        << "tree " << t;
+  }
+}
+
+TEST_F(TrainForestAppTest, MissingDatasetIsNamedAndExitsWithOne) {
+  const std::string log = *dir_ + "/log_missing.txt";
+  EXPECT_EQ(
+      RunApp("--forest_dataset=" + *dir_ +
+                 "/no_such_dataset --forest_output=" + *dir_ + "/never.bin",
+             log),
+      1);
+  const std::string printed = ReadText(log);
+  EXPECT_NE(printed.find("posesynth_train_forest: "), std::string::npos)
+      << printed;
+  EXPECT_NE(printed.find("no_such_dataset"), std::string::npos) << printed;
+  EXPECT_FALSE(fs::exists(*dir_ + "/never.bin"));
+}
+
+}  // namespace
+}  // namespace posesynth
