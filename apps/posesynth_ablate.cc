@@ -7,7 +7,7 @@
 // (failures of the energy).
 //
 //   posesynth_ablate --ablate_dataset=/tmp/lmo_synth --ablate_forest=f.bin
-//       --ablate_energy=brachmann --ablate_output=/tmp/ablation   (one line)
+//       --energy=brachmann --ablate_output=/tmp/ablation   (one line)
 // writes /tmp/ablation.csv, /tmp/ablation.json and /tmp/ablation_instances.csv.
 
 #include <gflags/gflags.h>
@@ -44,12 +44,9 @@ DEFINE_string(ablate_split, "test", "split to estimate on");
 DEFINE_string(ablate_objects, "",
               "comma-separated object ids; empty: all of models_info.json");
 DEFINE_string(ablate_forest, "", "trained forest file (required)");
-DEFINE_string(ablate_energy, "brachmann", "energy: brachmann or cnn");
 DEFINE_string(ablate_schemes, "",
               "comma-separated refinement schemes; empty: every scheme");
 DEFINE_int32(ablate_max_instances, 0, "instances used (0: all)");
-DEFINE_int32(ablate_num_hypotheses, 210,
-             "RANSAC hypotheses kept (Brachmann et al. 2014, Sec. 3.3)");
 DEFINE_uint64(ablate_seed, 1, "seed of hypotheses and schemes");
 DEFINE_int32(ablate_threads, 1, "worker threads (one energy each)");
 DEFINE_string(ablate_output, "",
@@ -113,11 +110,11 @@ int Run() {
   const RefinementConfig refinement = EstimatorConfigFromFlags().refinement;
   for (const std::string& scheme : schemes)
     MakeRefinementScheme(scheme, refinement);  // throws on an unknown name
-  MakeEnergy(FLAGS_ablate_energy, EnergyConfigFromFlags());
+  MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
 
   std::printf("posesynth_ablate: seed %llu, energy %s\n%s\n",
               static_cast<unsigned long long>(FLAGS_ablate_seed),
-              FLAGS_ablate_energy.c_str(),
+              FLAGS_energy.c_str(),
               gflags::CommandlineFlagsIntoString().c_str());
 
   const Forest forest = Forest::Load(FLAGS_ablate_forest);
@@ -166,11 +163,8 @@ int Run() {
   auto worker = [&]() {
     try {
       std::unique_ptr<Energy> energy =
-          MakeEnergy(FLAGS_ablate_energy, EnergyConfigFromFlags());
+          MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
       PoseEstimatorConfig config = EstimatorConfigFromFlags();
-      config.hypotheses.num_hypotheses = FLAGS_ablate_num_hypotheses;
-      config.hypotheses.max_attempts = std::max<int64_t>(
-          config.hypotheses.max_attempts, 100LL * FLAGS_ablate_num_hypotheses);
       config.refinement = refinement;
       PoseEstimator estimator(config, *energy);
       std::vector<std::unique_ptr<RefinementScheme>> scheme_objects;
@@ -249,8 +243,7 @@ int Run() {
     all.insert(all.end(), per_instance.begin(), per_instance.end());
   const std::vector<AblationRow> rows = SummariseAblation(all, schemes);
   std::printf("\n%d instances, %zu frames, energy %s\n%s", num_instances,
-              frames.size(), FLAGS_ablate_energy.c_str(),
-              AblationTable(rows).c_str());
+              frames.size(), FLAGS_energy.c_str(), AblationTable(rows).c_str());
   if (!FLAGS_ablate_output.empty()) {
     WriteFile(FLAGS_ablate_output + ".csv", AblationCsv(rows));
     WriteFile(FLAGS_ablate_output + ".json", AblationJson(rows));
