@@ -85,7 +85,7 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   row.mean_sample_energy =
       std::accumulate(chain.energies.begin(), chain.energies.end(), 0.0) /
       chain.energies.size();
-  row.acceptance_rate = chain.acceptance_rate();
+  row.acceptance_rate = chain.kept_acceptance_rate();
   return row;
 }
 

@@ -71,16 +71,22 @@ struct ChainMoments {
   double acceptance_rate;
 };
 
-ChainMoments SampleMoments(const GaussianOnSe3& target, const Pose& mode) {
+// Sigmas near the target's spreads.
+constexpr ProposalSigmas kFittingSigmas = {0.35, 4.0};
+
+ChainMoments SampleMoments(const GaussianOnSe3& target, const Pose& mode,
+                           const ProposalSigmas& sigmas = kFittingSigmas,
+                           double target_acceptance = 0.0) {
   // One long chain; its correlated samples are summarised by batch means
   // (Flegal & Jones 2010): the batch averages are nearly independent when a
   // batch is much longer than the autocorrelation time (tens of steps here).
   constexpr int kBatches = 100;
   constexpr int kBatchSteps = 3000;
   MetropolisConfig config;
-  config.sigmas = {0.35, 4.0};
+  config.sigmas = sigmas;
   config.num_steps = kBatches * kBatchSteps + 1000;
   config.burn_in = 1000;
+  config.target_acceptance = target_acceptance;
   const MetropolisSampler sampler(config);
   Rng rng(2015);
   const MetropolisChain chain = sampler.Run(
@@ -112,17 +118,12 @@ ChainMoments SampleMoments(const GaussianOnSe3& target, const Pose& mode) {
   }
   m.mean_error = (mean_var / kBatches).cwiseSqrt();
   m.covariance_error = (second_var / kBatches).cwiseSqrt();
-  m.acceptance_rate = chain.acceptance_rate();
+  m.acceptance_rate = chain.kept_acceptance_rate();
   return m;
 }
 
-TEST(MetropolisSamplerTest, SamplesMatchClosedFormPosteriorOnSe3) {
-  const Pose mode(SO3Exp(Eigen::Vector3d(0.3, -1.2, 0.7)),
-                  Eigen::Vector3d(40, -20, 800));
-  const Matrix6 truth = TargetCovariance();
-  const ChainMoments m = SampleMoments(GaussianOnSe3(mode, truth, true), mode);
-  EXPECT_GT(m.acceptance_rate, 0.1);
-  EXPECT_LT(m.acceptance_rate, 0.7);
+// The moments of the chain match those of the closed-form posterior.
+void ExpectPosteriorMoments(const ChainMoments& m, const Matrix6& truth) {
   for (int i = 0; i < 6; ++i) {
     const double sigma = std::sqrt(truth(i, i));
     // The test has power: the standard errors are a few % of the spread.
@@ -137,6 +138,35 @@ TEST(MetropolisSamplerTest, SamplesMatchClosedFormPosteriorOnSe3) {
           << i << "," << j;
     }
   }
+}
+
+TEST(MetropolisSamplerTest, SamplesMatchClosedFormPosteriorOnSe3) {
+  const Pose mode(SO3Exp(Eigen::Vector3d(0.3, -1.2, 0.7)),
+                  Eigen::Vector3d(40, -20, 800));
+  const Matrix6 truth = TargetCovariance();
+  const ChainMoments m = SampleMoments(GaussianOnSe3(mode, truth, true), mode);
+  EXPECT_GT(m.acceptance_rate, 0.1);
+  EXPECT_LT(m.acceptance_rate, 0.7);
+  ExpectPosteriorMoments(m, truth);
+}
+
+TEST(MetropolisSamplerTest,
+     AdaptedScaleReachesTargetAcceptanceOnSamePosterior) {
+  // Sigmas 10x too wide: without adaptation almost every proposal lands far
+  // out in the tails. Adapted during burn-in toward 0.3, the kept chain
+  // accepts near 0.3 and, its kernel fixed after burn-in, still samples the
+  // posterior exactly.
+  const Pose mode(SO3Exp(Eigen::Vector3d(-0.4, 0.2, 1.1)),
+                  Eigen::Vector3d(-30, 10, 600));
+  const Matrix6 truth = TargetCovariance();
+  const ProposalSigmas wide = {3.5, 40.0};
+  const GaussianOnSe3 target(mode, truth, true);
+  const ChainMoments fixed = SampleMoments(target, mode, wide);
+  EXPECT_LT(fixed.acceptance_rate, 0.05);
+  const ChainMoments adapted = SampleMoments(target, mode, wide, 0.3);
+  EXPECT_GT(adapted.acceptance_rate, 0.2);
+  EXPECT_LT(adapted.acceptance_rate, 0.4);
+  ExpectPosteriorMoments(adapted, truth);
 }
 
 TEST(MetropolisSamplerTest, SameMomentsWouldBeRejectedWithoutHaarJacobian) {
@@ -167,6 +197,8 @@ TEST(MetropolisSamplerTest, KeepsStatesAfterBurnInAndCountsAcceptance) {
   EXPECT_EQ(flat.samples.size(), 100u);
   EXPECT_EQ(flat.proposed, 130);
   EXPECT_EQ(flat.accepted, 130);  // equal energy: always accepted
+  EXPECT_EQ(flat.kept_accepted, 100);
+  EXPECT_EQ(flat.sigma_scale, 1.0);  // no adaptation asked for
   // Every proposal infinite: the chain stays at the start.
   int calls = 0;
   const MetropolisChain stuck = sampler.Run(
@@ -180,6 +212,8 @@ TEST(MetropolisSamplerTest, KeepsStatesAfterBurnInAndCountsAcceptance) {
     EXPECT_EQ(pose.translation_mm(), start.translation_mm());
   }
   EXPECT_THROW(MetropolisSampler({{0.1, 1.0}, 30, 30}), Error);
+  EXPECT_THROW(MetropolisSampler({{0.1, 1.0}, 130, 30, 1.0}), Error);
+  EXPECT_THROW(MetropolisSampler({{0.1, 1.0}, 130, 30, -0.1}), Error);
 }
 
 TEST(MetropolisSamplerTest, AcceptsUphillMovesAtRateExpMinusDeltaE) {

@@ -15,6 +15,14 @@ struct MetropolisConfig {
   ProposalSigmas sigmas;
   int num_steps = 130;
   int burn_in = 30;
+  // 0: the sigmas as given (the paper). In (0, 1): during burn-in a common
+  // scale s of both sigmas adapts toward this acceptance by Robbins-Monro,
+  //   log s_{t+1} = log s_t + (a_t - target_acceptance) / sqrt(t),
+  // a_t = min(1, exp(E(H_t) - E(H'))) the step's acceptance probability, and
+  // stays fixed afterwards, so the kept samples come from one fixed
+  // Metropolis kernel. posesynth's addition: sigmas that suit an untrained
+  // network are far too wide once its energy has grown steep.
+  double target_acceptance = 0.0;
 };
 
 // The states H_{burn_in+1} .. H_{num_steps} of one chain with their
@@ -24,9 +32,17 @@ struct MetropolisChain {
   std::vector<double> energies;
   int proposed = 0;
   int accepted = 0;
+  int kept_accepted = 0;     // acceptances in the steps after burn-in
+  double sigma_scale = 1.0;  // the sigmas' scale after burn-in
 
   double acceptance_rate() const {
     return proposed > 0 ? static_cast<double>(accepted) / proposed : 0.0;
+  }
+  // The acceptance of the steps whose states are kept (after burn-in).
+  double kept_acceptance_rate() const {
+    return samples.empty()
+               ? 0.0
+               : static_cast<double>(kept_accepted) / samples.size();
   }
 };
 
@@ -42,7 +58,8 @@ class MetropolisSampler {
  public:
   using EnergyFunction = std::function<double(const Pose&)>;
 
-  // Throws posesynth::Error unless 0 <= burn_in < num_steps.
+  // Throws posesynth::Error unless 0 <= burn_in < num_steps and
+  // 0 <= target_acceptance < 1.
   explicit MetropolisSampler(const MetropolisConfig& config);
 
   // Runs num_steps steps from `initial` (energy E(initial) evaluated first).

@@ -13,7 +13,7 @@ struct TrainingLogRow {
   int step = 0;                       // 0-based index of the step
   double energy_ground_truth = 0.0;   // E(H_gt) before the step
   double mean_sample_energy = 0.0;    // (1/N) sum_k E(H_k), same weights
-  double acceptance_rate = 0.0;       // of the step's Metropolis chain
+  double acceptance_rate = 0.0;       // of the chain's steps after burn-in
   double learning_rate = 0.0;         // the step's scale * gamma_t
   double validation_accuracy = -1.0;  // percent correct; -1: not validated
   double seconds = 0.0;               // wall time of the step + validation
