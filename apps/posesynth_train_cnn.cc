@@ -61,6 +61,9 @@ DEFINE_int32(cnn_metropolis_steps, 130, "Metropolis steps (Sec. 3.4)");
 DEFINE_int32(cnn_burn_in, 30, "discarded first steps (Sec. 3.4)");
 DEFINE_double(cnn_sigma_rotation_rad, 0.02, "proposal Euler-vector sigma");
 DEFINE_double(cnn_sigma_translation_mm, 2.0, "proposal translation sigma");
+DEFINE_double(cnn_target_acceptance, 0.0,
+              "in (0, 1): adapt the sigmas' scale during burn-in toward this "
+              "acceptance; 0: fixed sigmas (the paper)");
 DEFINE_int32(cnn_num_hypotheses, 210, "RANSAC hypotheses of the inference");
 DEFINE_string(cnn_refinement, "inlier", "refinement scheme of the inference");
 DEFINE_int32(cnn_threads, 2, "torch threads");
@@ -205,6 +208,7 @@ int Run() {
                               FLAGS_cnn_sigma_translation_mm};
   config.metropolis.num_steps = FLAGS_cnn_metropolis_steps;
   config.metropolis.burn_in = FLAGS_cnn_burn_in;
+  config.metropolis.target_acceptance = FLAGS_cnn_target_acceptance;
   config.schedule.gamma0 = FLAGS_cnn_gamma0;
   config.schedule.lambda = FLAGS_cnn_lambda;
   config.schedule.scale = FLAGS_cnn_learning_rate_scale;
@@ -220,8 +224,18 @@ int Run() {
       FLAGS_cnn_seed, -1, [&](const TrainingLogRow&) { progress.Advance(); });
   WriteTrainingLogCsv(out + "training_log.csv", state.log);
   WriteTrainingLogPlot(out + "training_log.png", state.log);
-  network->SetParameters(state.best_parameters);
+  // The best weights on validation; a run that never validated (fewer
+  // steps than --cnn_validation_interval) keeps its final weights.
+  const bool validated = state.best_step >= 0;
+  network->SetParameters(validated ? state.best_parameters : state.parameters);
   network->Save(out + "cnn_weights.pscnn");
+  char best[96];
+  if (validated) {
+    std::snprintf(best, sizeof(best), "%.1f %% (after step %d)",
+                  state.best_accuracy, state.best_step);
+  } else {
+    std::snprintf(best, sizeof(best), "none: no validation ran");
+  }
 
   double acceptance = 0.0, seconds = 0.0;
   for (const TrainingLogRow& row : state.log) {
@@ -229,13 +243,13 @@ int Run() {
     seconds += row.seconds;
   }
   std::printf(
-      "\n%-28s %d\n%-28s %.1f %% (after step %d)\n%-28s %.3f\n%-28s %.1f\n"
-      "%-28s %d\n%-28s %s\n",
-      "steps", state.step, "best validation accuracy", state.best_accuracy,
-      state.best_step, "mean acceptance rate", acceptance, "seconds per step",
+      "\n%-28s %d\n%-28s %s\n%-28s %.3f\n%-28s %.1f\n%-28s %d\n%-28s %s%s\n",
+      "steps", state.step, "best validation accuracy", best,
+      "mean acceptance rate", acceptance, "seconds per step",
       state.log.empty() ? 0.0 : seconds / state.log.size(),
       "chains started at truth", failed_inferences, "weights",
-      (out + "cnn_weights.pscnn").c_str());
+      (out + "cnn_weights.pscnn").c_str(),
+      validated ? "" : " (the final weights)");
   return 0;
 }
 
