@@ -35,6 +35,7 @@
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
+#include "posesynth/eval/evaluation_summary.h"
 #include "posesynth/eval/overlay.h"
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
@@ -329,8 +330,7 @@ int Run() {
         per_object[r.estimate.obj_id].first += correct;
         per_object[r.estimate.obj_id].second += 1;
         if (r.visib_fract >= 0) {
-          const int bin =
-              std::min(9, static_cast<int>(10.0 * (1.0 - r.visib_fract)));
+          const int bin = OcclusionBin(r.visib_fract);  // as posesynth_eval
           per_bin[bin].first += correct;
           per_bin[bin].second += 1;
         }
