@@ -79,6 +79,13 @@ struct InstanceResult {
   double visib_fract = -1.0;  // from scene_gt_info, -1 when absent
 };
 
+// An instance without an estimate (no hypothesis): counted wrong.
+struct Failure {
+  int obj_id = 0;
+  double visib_fract = -1.0;
+  std::string why;
+};
+
 std::vector<int> ParseIds(const std::string& text) {
   std::vector<int> ids;
   std::stringstream stream(text);
@@ -164,7 +171,7 @@ int Run() {
             << gflags::CommandlineFlagsIntoString() << std::flush;
 
   std::vector<std::vector<InstanceResult>> results(end - begin);
-  std::vector<std::pair<int, std::string>> failures;  // obj_id, why
+  std::vector<Failure> failures;
   std::mutex failures_mutex;
   std::atomic<size_t> next(begin);
   ProgressBar progress(static_cast<int64_t>(end - begin), "estimating", "img");
@@ -213,10 +220,10 @@ int Run() {
           result.estimate.score = -estimate.estimate.energy;
         } catch (const Error& error) {
           std::lock_guard<std::mutex> lock(failures_mutex);
-          failures.emplace_back(
-              instance.obj_id, "scene " + std::to_string(id.scene_id) +
-                                   " image " + std::to_string(id.im_id) + ": " +
-                                   error.what());
+          failures.push_back({instance.obj_id, result.visib_fract,
+                              "scene " + std::to_string(id.scene_id) +
+                                  " image " + std::to_string(id.im_id) + ": " +
+                                  error.what()});
           continue;
         }
         result.estimate.scene_id = id.scene_id;
@@ -301,7 +308,7 @@ int Run() {
   std::printf("\n%zu estimates written to %s (stage timings: %s.timing.csv)\n",
               estimates.size(), FLAGS_output.c_str(), FLAGS_output.c_str());
   for (const auto& failure : failures) {
-    std::printf("no estimate: %s\n", failure.second.c_str());
+    std::printf("no estimate: %s\n", failure.why.c_str());
   }
   std::printf("%-26s %10s %10s\n", "per estimate", "median", "p90");
   auto row = [](const char* name, const std::vector<double>& v, double scale) {
@@ -336,7 +343,12 @@ int Run() {
         }
       }
     }
-    for (const auto& failure : failures) per_object[failure.first].second += 1;
+    for (const Failure& failure : failures) {
+      per_object[failure.obj_id].second += 1;
+      if (failure.visib_fract >= 0) {
+        per_bin[OcclusionBin(failure.visib_fract)].second += 1;
+      }
+    }
     int correct = 0, all = 0;
     std::printf("\n%-10s %10s %10s\n", "object", "instances", "correct%");
     for (const auto& [obj_id, counts] : per_object) {
