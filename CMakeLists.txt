@@ -75,7 +75,7 @@ posesynth_module(render PUBLIC posesynth_io PRIVATE ${OSMESA_LIBRARIES}
                  meshoptimizer::meshoptimizer)
 posesynth_module(synth PUBLIC posesynth_render posesynth_io
                  PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
-posesynth_module(forest PUBLIC posesynth_io PRIVATE posesynth_render OpenMP::OpenMP_CXX)
+posesynth_module(forest PUBLIC posesynth_io posesynth_render PRIVATE OpenMP::OpenMP_CXX)
 posesynth_module(cnn PUBLIC posesynth_core PRIVATE ${TORCH_LIBRARIES})
 posesynth_module(energy PUBLIC posesynth_forest posesynth_render posesynth_cnn)
 posesynth_module(estimate PUBLIC posesynth_energy PRIVATE OpenMP::OpenMP_CXX)

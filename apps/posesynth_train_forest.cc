@@ -29,7 +29,6 @@
 #include "posesynth/forest/forest_training_data.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/image_io.h"
-#include "posesynth/render/renderer.h"
 
 DEFINE_string(forest_dataset, "", "BOP dataset root (required)");
 DEFINE_string(forest_obj_ids, "",
@@ -100,34 +99,6 @@ ForestParameters ParametersFromFlags() {
   return p;
 }
 
-// The rendered ground-truth coordinates of the frame's instances: what the
-// predicted coordinate images should look like (object_coordinates_mm; the
-// label image says which instance, 1 + index in frame.gt, is in front).
-RenderOutput RenderTruth(const BopDataset& dataset, const Frame& frame,
-                         std::unique_ptr<Renderer>* renderer,
-                         std::map<int, int>* mesh_ids) {
-  if (!*renderer) {
-    *renderer = std::make_unique<Renderer>(frame.rgb.cols, frame.rgb.rows);
-  }
-  std::vector<RenderObject> objects;
-  for (size_t i = 0; i < frame.gt.size(); ++i) {
-    const int obj_id = frame.gt[i].obj_id;
-    if (!mesh_ids->count(obj_id)) {
-      const Mesh mesh = dataset.LoadModel(obj_id).mesh;
-      (*mesh_ids)[obj_id] = (*renderer)->AddMesh(
-          FLAGS_forest_max_render_triangles > 0
-              ? Decimate(mesh, FLAGS_forest_max_render_triangles)
-              : mesh);
-    }
-    RenderObject object;
-    object.mesh_id = (*mesh_ids)[obj_id];
-    object.pose = frame.gt[i].pose;
-    object.label = static_cast<uint16_t>(i + 1);
-    objects.push_back(object);
-  }
-  return (*renderer)->Render(frame.camera, objects);
-}
-
 void Visualize(const Forest& forest, const BopDataset& dataset) {
   const std::vector<std::pair<int, int>> frames = SplitImages(
       dataset, FLAGS_forest_eval_split, FLAGS_forest_visualize_images);
@@ -139,7 +110,8 @@ void Visualize(const Forest& forest, const BopDataset& dataset) {
     const ForestPrediction prediction =
         forest.Predict(frame.rgb, frame.depth_mm, FLAGS_forest_num_threads);
     const RenderOutput truth =
-        RenderTruth(dataset, frame, &renderer, &mesh_ids);
+        RenderGroundTruth(dataset, frame, FLAGS_forest_max_render_triangles,
+                          &renderer, &mesh_ids);
     char stem[64];
     std::snprintf(stem, sizeof(stem), "/%06d_%06d", scene_id, im_id);
     const std::string base = FLAGS_forest_visualize + stem;

@@ -67,23 +67,8 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
                   std::to_string(im_id) + " lacks rgb or depth");
     }
     const int width = frame.rgb.cols, height = frame.rgb.rows;
-    if (!renderer) renderer = std::make_unique<Renderer>(width, height);
-    std::vector<RenderObject> objects;
-    for (size_t i = 0; i < frame.gt.size(); ++i) {
-      const int obj_id = frame.gt[i].obj_id;
-      if (!mesh_ids.count(obj_id)) {
-        Mesh mesh = dataset.LoadModel(obj_id).mesh;
-        mesh_ids[obj_id] = renderer->AddMesh(
-            max_render_triangles > 0 ? Decimate(mesh, max_render_triangles)
-                                     : mesh);
-      }
-      RenderObject object;
-      object.mesh_id = mesh_ids[obj_id];
-      object.pose = frame.gt[i].pose;
-      object.label = static_cast<uint16_t>(i + 1);
-      objects.push_back(object);
-    }
-    const RenderOutput render = renderer->Render(frame.camera, objects);
+    const RenderOutput render = RenderGroundTruth(
+        dataset, frame, max_render_triangles, &renderer, &mesh_ids);
     const ForestPrediction prediction =
         forest.Predict(frame.rgb, frame.depth_mm, num_threads);
     const FeatureImage image(frame.rgb, frame.depth_mm);
@@ -169,6 +154,31 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
     accuracies.push_back(accuracy);
   }
   return accuracies;
+}
+
+RenderOutput RenderGroundTruth(const BopDataset& dataset, const Frame& frame,
+                               int max_render_triangles,
+                               std::unique_ptr<Renderer>* renderer,
+                               std::map<int, int>* mesh_ids) {
+  if (!*renderer) {
+    *renderer = std::make_unique<Renderer>(frame.rgb.cols, frame.rgb.rows);
+  }
+  std::vector<RenderObject> objects;
+  for (size_t i = 0; i < frame.gt.size(); ++i) {
+    const int obj_id = frame.gt[i].obj_id;
+    if (!mesh_ids->count(obj_id)) {
+      const Mesh mesh = dataset.LoadModel(obj_id).mesh;
+      (*mesh_ids)[obj_id] = (*renderer)->AddMesh(
+          max_render_triangles > 0 ? Decimate(mesh, max_render_triangles)
+                                   : mesh);
+    }
+    RenderObject object;
+    object.mesh_id = (*mesh_ids)[obj_id];
+    object.pose = frame.gt[i].pose;
+    object.label = static_cast<uint16_t>(i + 1);
+    objects.push_back(object);
+  }
+  return (*renderer)->Render(frame.camera, objects);
 }
 
 cv::Mat ProbabilityImage(const cv::Mat& probability) {

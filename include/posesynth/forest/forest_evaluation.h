@@ -1,12 +1,15 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/renderer.h"
 
 namespace posesynth {
 
@@ -46,6 +49,17 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
     const Forest& forest, const BopDataset& dataset, const std::string& split,
     int max_images, int max_render_triangles, int num_threads,
     bool show_progress);
+
+// The frame's annotated instances rendered at their ground-truth poses
+// (label 1 + index into frame.gt; object_coordinates_mm are the true object
+// coordinates of the front-most instance), meshes decimated to
+// max_render_triangles (0: full meshes). Creates *renderer at the frame's
+// size on first use and adds each object's mesh once (*mesh_ids: obj_id ->
+// mesh id), so a caller reuses both across the frames of a split.
+RenderOutput RenderGroundTruth(const BopDataset& dataset, const Frame& frame,
+                               int max_render_triangles,
+                               std::unique_ptr<Renderer>* renderer,
+                               std::map<int, int>* mesh_ids);
 
 // Visualisations as in Krull et al. 2015, Fig. 2b: the probability as a grey
 // image (CV_8UC1, 255 = 1), and object coordinates mapped to the RGB cube
