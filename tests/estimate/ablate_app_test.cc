@@ -4,10 +4,8 @@
 // Sec. 5 adds up: wrong = optimiser failures + energy failures.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../app_testing.h"
 #include "posesynth/estimate/refinement_schemes.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_training_data.h"
@@ -30,17 +29,10 @@ namespace fs = std::filesystem;
 const std::string kApp = POSESYNTH_BINARY_DIR "/posesynth_ablate";
 constexpr int kObjId = 5;  // LM-O can
 
-std::string ReadText(const std::string& path) {
-  std::ifstream file(path);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::ReadText;
 
 int RunApp(const std::string& arguments, const std::string& log) {
-  const int status =
-      std::system((kApp + " " + arguments + " >" + log + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return testing::RunProgram(kApp, arguments, log);
 }
 
 std::vector<std::string> SplitCsvLine(const std::string& line) {

@@ -5,19 +5,16 @@
 // ends with exit code 1 and a message naming the file.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 #include <string>
 
+#include "../app_testing.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/synth/dataset_generator.h"
@@ -30,17 +27,10 @@ namespace fs = std::filesystem;
 const std::string kApp = POSESYNTH_BINARY_DIR "/posesynth_train_forest";
 constexpr int kObjId = 8;  // LM-O driller
 
-std::string ReadText(const std::string& path) {
-  std::ifstream file(path);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using testing::ReadText;
 
 int RunApp(const std::string& arguments, const std::string& log) {
-  const int status =
-      std::system((kApp + " " + arguments + " >" + log + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return testing::RunProgram(kApp, arguments, log);
 }
 
 class TrainForestAppTest : public ::testing::Test {
