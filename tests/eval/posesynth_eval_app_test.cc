@@ -1,14 +1,12 @@
 // End-to-end: the posesynth_eval program on the bundled LM-O frames.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
 
+#include "../app_testing.h"
 #include "lmo_perturbed_results.h"
 
 namespace posesynth {
@@ -18,17 +16,10 @@ namespace fs = std::filesystem;
 
 const std::string kApp = POSESYNTH_BINARY_DIR "/posesynth_eval";
 
-int RunApp(const std::string& arguments, const std::string& log) {
-  const int status =
-      std::system((kApp + " " + arguments + " >" + log + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using testing::ReadText;
 
-std::string ReadText(const std::string& path) {
-  std::ifstream file(path);
-  std::stringstream text;
-  text << file.rdbuf();
-  return text.str();
+int RunApp(const std::string& arguments, const std::string& log) {
+  return testing::RunProgram(kApp, arguments, log);
 }
 
 TEST(PosesynthEvalAppTest, PrintsTheTableAndWritesItsOutputs) {
