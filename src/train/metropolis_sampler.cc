@@ -1,6 +1,5 @@
 #include "posesynth/train/metropolis_sampler.h"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -35,18 +34,20 @@ MetropolisChain MetropolisSampler::Run(const EnergyFunction& energy,
     const Pose proposed = proposal.Propose(current, rng);
     const double proposed_energy = energy(proposed);
     ++chain.proposed;
-    // Accept with probability min(1, exp(E(H_t) - E(H'))); the uniform is
+    // Accept with probability A = min(1, exp(E(H_t) - E(H'))), 0 where it is
+    // undefined (E(H') not finite, E(H_t) not a number); the uniform is
     // drawn every step so that the random stream does not depend on E.
+    double acceptance = 0.0;
+    if (std::isfinite(proposed_energy)) {
+      acceptance = proposed_energy <= current_energy
+                       ? 1.0
+                       : std::exp(current_energy - proposed_energy);
+      if (std::isnan(acceptance)) acceptance = 0.0;
+    }
     const double u = rng.Uniform();
-    const bool accept = std::isfinite(proposed_energy) &&
-                        (proposed_energy <= current_energy ||
-                         u < std::exp(current_energy - proposed_energy));
+    const bool accept = acceptance >= 1.0 || u < acceptance;
     if (adapt && t <= config_.burn_in) {
-      const double probability =
-          std::isfinite(proposed_energy)
-              ? std::min(1.0, std::exp(current_energy - proposed_energy))
-              : 0.0;
-      log_scale += (probability - config_.target_acceptance) /
+      log_scale += (acceptance - config_.target_acceptance) /
                    std::sqrt(static_cast<double>(t));
       const double scale = std::exp(log_scale);
       proposal = MetropolisProposal({config_.sigmas.rotation_rad * scale,
@@ -63,7 +64,6 @@ MetropolisChain MetropolisSampler::Run(const EnergyFunction& energy,
       chain.energies.push_back(current_energy);
     }
   }
-  chain.sigma_scale = std::exp(log_scale);
   return chain;
 }
 

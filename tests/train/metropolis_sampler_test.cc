@@ -198,7 +198,6 @@ TEST(MetropolisSamplerTest, KeepsStatesAfterBurnInAndCountsAcceptance) {
   EXPECT_EQ(flat.proposed, 130);
   EXPECT_EQ(flat.accepted, 130);  // equal energy: always accepted
   EXPECT_EQ(flat.kept_accepted, 100);
-  EXPECT_EQ(flat.sigma_scale, 1.0);  // no adaptation asked for
   // Every proposal infinite: the chain stays at the start.
   int calls = 0;
   const MetropolisChain stuck = sampler.Run(

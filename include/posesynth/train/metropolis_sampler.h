@@ -32,8 +32,7 @@ struct MetropolisChain {
   std::vector<double> energies;
   int proposed = 0;
   int accepted = 0;
-  int kept_accepted = 0;     // acceptances in the steps after burn-in
-  double sigma_scale = 1.0;  // the sigmas' scale after burn-in
+  int kept_accepted = 0;  // acceptances in the steps after burn-in
 
   double acceptance_rate() const {
     return proposed > 0 ? static_cast<double>(accepted) / proposed : 0.0;
