@@ -191,7 +191,8 @@ class TreeBuilder {
     // in tiles of kTilePixels: the probes of all the block's features around
     // one pixel fall in the same few kB of its image, which stay in cache,
     // where feature-major order would stream every image through the cache
-    // once per feature. A block holds at most kMaxBlockResponses responses.
+    // once per feature. A block holds at most kMaxBlockResponses responses
+    // (or one feature's, when the node has more pixels).
     constexpr int kTilePixels = 64;
     constexpr int64_t kMaxBlockResponses = int64_t{1} << 24;  // 64 MB
     const int block = static_cast<int>(std::clamp<int64_t>(

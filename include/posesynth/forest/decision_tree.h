@@ -47,8 +47,8 @@ struct TreeStatistics {
 // labels (background, or object x grid cell),
 //   G = H(S) - |S_l|/|S| H(S_l) - |S_r|/|S| H(S_r),  H = -sum_c p_c log p_c,
 // is kept, subject to both children having min_samples_per_node pixels.
-// Responses are held for a block of features at a time, at most 2^24 of them
-// (64 MB) however many pixels the node has.
+// Responses are held for a block of features at a time: at most 2^24 of
+// them (64 MB), or one feature's for a node of more pixels than that.
 class DecisionTree {
  public:
   DecisionTree() = default;
