@@ -234,21 +234,24 @@ int Run() {
         FLAGS_forest_max_render_triangles, FLAGS_forest_num_threads, true);
     // Coordinates of the best tree on all visible pixels (strict: a pixel
     // without a mode counts as wrong), against the box centre, and on the
-    // visible pixels segmented as the object.
+    // visible pixels segmented as the object; the speckle: the share of
+    // neighbouring visible pixels whose coordinates jump by over 1 cm.
     std::printf(
         "\naccuracy on %s (coordinates in mm)\n"
-        "%-6s %6s %9s %6s %7s | %7s %7s %6s | %9s %7s %6s\n",
+        "%-6s %6s %9s %6s %7s | %7s %7s %6s | %9s %7s %6s | %5s %5s\n",
         FLAGS_forest_eval_split.c_str(), "obj_id", "images", "visible", "IoU",
-        "trivial", "median", "centre", "<=2cm", "segmented", "median", "<=2cm");
+        "trivial", "median", "centre", "<=2cm", "segmented", "median", "<=2cm",
+        "jumps", "truth");
     nlohmann::json rows = nlohmann::json::array();
     for (const ObjectForestAccuracy& a : accuracies) {
       std::printf(
           "%-6d %6d %9lld %6.3f %7.3f | %7.1f %7.1f %6.3f | %9lld %7.1f "
-          "%6.3f\n",
+          "%6.3f | %5.3f %5.3f\n",
           a.obj_id, a.num_images, static_cast<long long>(a.visible_pixels),
           a.iou, a.trivial_iou, a.median_error_mm, a.trivial_median_error_mm,
           a.within_20mm, static_cast<long long>(a.segmented_pixels),
-          a.segmented_median_error_mm, a.segmented_within_20mm);
+          a.segmented_median_error_mm, a.segmented_within_20mm, a.jump_share,
+          a.truth_jump_share);
       rows.push_back(
           {{"obj_id", a.obj_id},
            {"images", a.num_images},
@@ -261,7 +264,10 @@ int Run() {
            {"centre_within_20mm", a.trivial_within_20mm},
            {"segmented_pixels", a.segmented_pixels},
            {"segmented_median_error_mm", a.segmented_median_error_mm},
-           {"segmented_within_20mm", a.segmented_within_20mm}});
+           {"segmented_within_20mm", a.segmented_within_20mm},
+           {"neighbour_pairs", a.neighbour_pairs},
+           {"jump_share", a.jump_share},
+           {"truth_jump_share", a.truth_jump_share}});
     }
     stats["evaluation"] = {{"split", FLAGS_forest_eval_split},
                            {"objects", rows}};

@@ -170,9 +170,6 @@ class TreeBuilder {
     for (int i = 0; i < static_cast<int>(leaf_ranges_.size()); ++i) {
       (*leaves)[i] = MakeLeaf(leaf_ranges_[i].begin, leaf_ranges_[i].end,
                               leaf_only.empty() ? nullptr : &leaf_only[i]);
-      if (progress_ != nullptr) {
-        progress_->Advance(leaf_ranges_[i].end - leaf_ranges_[i].begin);
-      }
     }
     *nodes = std::move(nodes_);
     if (statistics != nullptr) {
@@ -331,9 +328,13 @@ class TreeBuilder {
     return node_id;
   }
 
+  // Ends the growth of node_id: its pixels have reached their leaf, which is
+  // what the progress bar counts: depth first, leaves finish throughout the
+  // learning of the structure (their mean-shift follows it, uncounted).
   int MakeLeafNode(int node_id, int begin, int end, int depth) {
     nodes_[node_id].leaf = static_cast<int>(leaf_ranges_.size());
     leaf_ranges_.push_back({begin, end, depth});
+    if (progress_ != nullptr) progress_->Advance(end - begin);
     return node_id;
   }
 

@@ -17,13 +17,24 @@
 namespace posesynth {
 namespace {
 
+// A pair of neighbours jumps when their coordinates differ by more than
+// this: at 1 m a Kinect pixel (f = 572 px) covers 1.75 mm of a surface that
+// faces the camera, 3.5 mm of one seen at 60 degrees.
+constexpr float kJumpMm = 10.0f;
+
 struct Tally {
   int num_images = 0;
   int64_t intersection = 0, united = 0, truth = 0, with_depth = 0;
   std::vector<float> errors_mm;
   std::vector<float> centre_errors_mm;
   std::vector<float> segmented_errors_mm;
+  NeighbourJumps jumps, truth_jumps;
 };
+
+void Add(const NeighbourJumps& more, NeighbourJumps* sum) {
+  sum->pairs += more.pairs;
+  sum->jumps += more.jumps;
+}
 
 // The median of values (reordered) and the share of them <= 20 mm.
 std::pair<double, double> MedianAndWithin20mm(std::vector<float>* values) {
@@ -89,6 +100,8 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
       Tally& tally = tallies[k];
       tally.num_images += present;
       const ObjectPrediction& object = prediction.ForObject(obj_id);
+      // Visible pixels with depth, labelled by instance, for the speckle.
+      cv::Mat visible = cv::Mat::zeros(height, width, CV_16UC1);
       for (int y = 0; y < height; ++y) {
         for (int x = 0; x < width; ++x) {
           if (!image.HasDepth(x, y)) continue;
@@ -102,6 +115,7 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
           if (!is_object || render.label.at<uint16_t>(y, x) != instance) {
             continue;
           }
+          visible.at<uint16_t>(y, x) = instance;
           const cv::Vec3f c = object.CombinedCoordinateMm(x, y);
           const cv::Vec3f g = render.object_coordinates_mm.at<cv::Vec3f>(y, x);
           const ForestObject& box = forest.objects()[k];
@@ -115,6 +129,13 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
           tally.errors_mm.push_back(error);
           if (predicted) tally.segmented_errors_mm.push_back(error);
         }
+      }
+      if (present) {
+        Add(CountNeighbourJumps(object.CombinedCoordinatesMm(), visible,
+                                kJumpMm),
+            &tally.jumps);
+        Add(CountNeighbourJumps(render.object_coordinates_mm, visible, kJumpMm),
+            &tally.truth_jumps);
       }
     }
     if (progress) progress->Advance();
@@ -143,9 +164,40 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
     std::tie(accuracy.segmented_median_error_mm,
              accuracy.segmented_within_20mm) =
         MedianAndWithin20mm(&tally.segmented_errors_mm);
+    accuracy.neighbour_pairs = tally.jumps.pairs;
+    accuracy.jump_share = tally.jumps.Share();
+    accuracy.truth_jump_share = tally.truth_jumps.Share();
     accuracies.push_back(accuracy);
   }
   return accuracies;
+}
+
+NeighbourJumps CountNeighbourJumps(const cv::Mat& coordinates_mm,
+                                   const cv::Mat& region, float jump_mm) {
+  if (coordinates_mm.type() != CV_32FC3 || region.type() != CV_16UC1 ||
+      coordinates_mm.size() != region.size()) {
+    throw Error(
+        "neighbour jumps: coordinates must be CV_32FC3 and the region "
+        "CV_16UC1, of the same size");
+  }
+  NeighbourJumps count;
+  const float jump_squared_mm2 = jump_mm * jump_mm;
+  auto count_pair = [&](int x, int y, int qx, int qy) {
+    const uint16_t label = region.at<uint16_t>(y, x);
+    if (label == 0 || region.at<uint16_t>(qy, qx) != label) return;
+    ++count.pairs;
+    const cv::Vec3f d = coordinates_mm.at<cv::Vec3f>(y, x) -
+                        coordinates_mm.at<cv::Vec3f>(qy, qx);
+    // A NaN makes the comparison false: counted as a jump.
+    count.jumps += !(d.dot(d) <= jump_squared_mm2);
+  };
+  for (int y = 0; y < region.rows; ++y) {
+    for (int x = 0; x < region.cols; ++x) {
+      if (x + 1 < region.cols) count_pair(x, y, x + 1, y);
+      if (y + 1 < region.rows) count_pair(x, y, x, y + 1);
+    }
+  }
+  return count;
 }
 
 RenderOutput RenderGroundTruth(const BopDataset& dataset, const Frame& frame,

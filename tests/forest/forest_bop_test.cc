@@ -190,12 +190,19 @@ TEST_F(ForestBopTest, SegmentsAndRegressesHeldOutScenesFarAboveTrivial) {
     std::printf(
         "obj %d: IoU %.3f (trivial %.3f); all visible: median %.1f mm "
         "(centre %.1f mm), within 2 cm %.3f (centre %.3f); segmented: "
-        "median %.1f mm, within 2 cm %.3f\n",
+        "median %.1f mm, within 2 cm %.3f; neighbours jumping %.3f (truth "
+        "%.3f)\n",
         a.obj_id, a.iou, a.trivial_iou, a.median_error_mm,
         a.trivial_median_error_mm, a.within_20mm, a.trivial_within_20mm,
-        a.segmented_median_error_mm, a.segmented_within_20mm);
+        a.segmented_median_error_mm, a.segmented_within_20mm, a.jump_share,
+        a.truth_jump_share);
     ASSERT_GT(a.visible_pixels, 100) << "obj " << a.obj_id;
     ASSERT_GT(a.segmented_pixels, 50) << "obj " << a.obj_id;
+    // The speckle counts the neighbours on the visible surface (about two
+    // pairs per pixel), and the rendered truth jumps only at the object's
+    // own depth edges, a few of its pairs.
+    EXPECT_GT(a.neighbour_pairs, a.visible_pixels) << "obj " << a.obj_id;
+    EXPECT_LT(a.truth_jump_share, 0.1) << "obj " << a.obj_id;
     const double diameter_mm = dataset.models_info().at(a.obj_id).diameter_mm;
     // Floors, against trivial predictors on the same pixels; this
     // deterministic configuration measured IoU 0.63 / 0.47 (cat / driller)

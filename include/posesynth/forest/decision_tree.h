@@ -65,7 +65,7 @@ class DecisionTree {
   // candidate features are evaluated in parallel (num_threads, 0 = OpenMP's
   // default) but reduced in a fixed order, so the tree depends on the seed
   // only, never on the number of threads. progress (may be null) advances by
-  // the pixels of each finished leaf.
+  // the pixels of each leaf as its growth ends.
   static DecisionTree Train(const TrainingSet& training_set,
                             const ForestParameters& parameters, const Rng& rng,
                             int num_threads, ProgressBar* progress,

@@ -39,7 +39,28 @@ struct ObjectForestAccuracy {
   int64_t segmented_pixels = 0;
   double segmented_median_error_mm = 0.0;
   double segmented_within_20mm = 0.0;
+  // Speckle (CountNeighbourJumps, 10 mm): over the pairs of 4-adjacent
+  // visible pixels of one instance, the share whose combined coordinates
+  // jump, and the same share of the rendered ground truth (the object's
+  // own depth edges), which smooth coordinates approach.
+  int64_t neighbour_pairs = 0;
+  double jump_share = 0.0;
+  double truth_jump_share = 0.0;
 };
+
+// Pairs of 4-adjacent pixels p, q with the same non-zero region label, and
+// those among them whose coordinates differ by more than jump_mm (a pair
+// with a NaN coordinate counts as a jump). A coordinate image that is a
+// smooth function of the surface jumps only at the surface's own edges.
+struct NeighbourJumps {
+  int64_t pairs = 0;
+  int64_t jumps = 0;
+  double Share() const { return pairs > 0 ? double(jumps) / pairs : 0.0; }
+};
+// coordinates_mm: CV_32FC3 (NaN = none); region: CV_16UC1 of the same size.
+// Throws posesynth::Error when the types or sizes differ.
+NeighbourJumps CountNeighbourJumps(const cv::Mat& coordinates_mm,
+                                   const cv::Mat& region, float jump_mm);
 
 // Predicts every image of the split (at most max_images, spread evenly,
 // 0: all) and compares with scene_gt / mask_visib, the ground-truth
