@@ -100,6 +100,9 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
       Tally& tally = tallies[k];
       tally.num_images += present;
       const ObjectPrediction& object = prediction.ForObject(obj_id);
+      // Read at visible pixels only, which exist only where it is present.
+      const cv::Mat combined =
+          present ? object.CombinedCoordinatesMm() : cv::Mat();
       // Visible pixels with depth, labelled by instance, for the speckle.
       cv::Mat visible = cv::Mat::zeros(height, width, CV_16UC1);
       for (int y = 0; y < height; ++y) {
@@ -116,7 +119,7 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
             continue;
           }
           visible.at<uint16_t>(y, x) = instance;
-          const cv::Vec3f c = object.CombinedCoordinateMm(x, y);
+          const cv::Vec3f c = combined.at<cv::Vec3f>(y, x);
           const cv::Vec3f g = render.object_coordinates_mm.at<cv::Vec3f>(y, x);
           const ForestObject& box = forest.objects()[k];
           const Eigen::Vector3f centre =
@@ -131,9 +134,7 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
         }
       }
       if (present) {
-        Add(CountNeighbourJumps(object.CombinedCoordinatesMm(), visible,
-                                kJumpMm),
-            &tally.jumps);
+        Add(CountNeighbourJumps(combined, visible, kJumpMm), &tally.jumps);
         Add(CountNeighbourJumps(render.object_coordinates_mm, visible, kJumpMm),
             &tally.truth_jumps);
       }

@@ -55,7 +55,9 @@ struct ObjectForestAccuracy {
 struct NeighbourJumps {
   int64_t pairs = 0;
   int64_t jumps = 0;
-  double Share() const { return pairs > 0 ? double(jumps) / pairs : 0.0; }
+  double Share() const {
+    return pairs > 0 ? static_cast<double>(jumps) / pairs : 0.0;
+  }
 };
 // coordinates_mm: CV_32FC3 (NaN = none); region: CV_16UC1 of the same size.
 // Throws posesynth::Error when the types or sizes differ.
