@@ -45,6 +45,12 @@ DEFINE_int32(forest_thresholds_per_feature, 10, "thresholds tried per feature");
 DEFINE_double(forest_max_offset_pxm, 20.0, "feature offsets, pixel * metre");
 DEFINE_int32(forest_cells_per_axis, 5, "split objective grid cells per axis");
 DEFINE_double(forest_mean_shift_bandwidth_mm, 25.0, "leaf mean-shift kernel");
+DEFINE_double(forest_probe_color_sigma_px, 0.0,
+              "features probe the colour blurred by this Gaussian sigma, px "
+              "(0: unfiltered, as Brachmann et al. 2014)");
+DEFINE_int32(forest_probe_depth_median_px, 0,
+             "features probe the depth median-filtered over this window, px "
+             "(3 or 5; 0: unfiltered)");
 DEFINE_int32(forest_object_pixels_per_image, 1000,
              "training pixels per visible object instance and image");
 DEFINE_int32(forest_background_pixels_per_image, 1000,
@@ -101,6 +107,8 @@ ForestParameters ParametersFromFlags() {
   p.max_offset_pxm = FLAGS_forest_max_offset_pxm;
   p.cells_per_axis = FLAGS_forest_cells_per_axis;
   p.mean_shift_bandwidth_mm = FLAGS_forest_mean_shift_bandwidth_mm;
+  p.probe_smoothing.color_sigma_px = FLAGS_forest_probe_color_sigma_px;
+  p.probe_smoothing.depth_median_px = FLAGS_forest_probe_depth_median_px;
   p.Validate();
   return p;
 }
@@ -192,6 +200,7 @@ int Run() {
         FLAGS_forest_leaf_background_pixels_per_image;
     options.max_images = FLAGS_forest_max_train_images;
     options.max_render_triangles = FLAGS_forest_max_render_triangles;
+    options.probe_smoothing = parameters.probe_smoothing;
     options.num_threads = FLAGS_forest_num_threads;
     std::cout << "seed " << FLAGS_forest_seed << ", " << parameters.ToString()
               << std::endl;

@@ -85,9 +85,11 @@ void PutParameters(const ForestParameters& p, Writer* w) {
   w->Put<double>(p.max_offset_pxm);
   w->Put<int32_t>(p.cells_per_axis);
   w->Put<double>(p.mean_shift_bandwidth_mm);
+  w->Put<double>(p.probe_smoothing.color_sigma_px);
+  w->Put<int32_t>(p.probe_smoothing.depth_median_px);
 }
 
-ForestParameters GetParameters(Reader* r) {
+ForestParameters GetParameters(uint32_t version, Reader* r) {
   ForestParameters p;
   p.num_trees = r->Get<int32_t>("num_trees");
   p.max_depth = r->Get<int32_t>("max_depth");
@@ -97,6 +99,11 @@ ForestParameters GetParameters(Reader* r) {
   p.max_offset_pxm = r->Get<double>("max_offset_pxm");
   p.cells_per_axis = r->Get<int32_t>("cells_per_axis");
   p.mean_shift_bandwidth_mm = r->Get<double>("mean_shift_bandwidth_mm");
+  if (version >= 2) {
+    p.probe_smoothing.color_sigma_px = r->Get<double>("probe_color_sigma_px");
+    p.probe_smoothing.depth_median_px =
+        r->Get<int32_t>("probe_depth_median_px");
+  }
   return p;
 }
 
@@ -107,6 +114,13 @@ Forest Forest::Train(const TrainingSet& training_set,
                      int num_threads, bool show_progress) {
   parameters.Validate();
   training_set.Validate();
+  for (const FeatureImage& image : training_set.images) {
+    if (image.smoothing() != parameters.probe_smoothing) {
+      throw Error("forest training: the training images were filtered with " +
+                  image.smoothing().ToString() + ", the parameters ask for " +
+                  parameters.probe_smoothing.ToString());
+    }
+  }
   if (training_set.objects.empty()) {
     throw Error("forest training: the training set has no objects");
   }
@@ -148,7 +162,7 @@ Forest Forest::Train(const TrainingSet& training_set,
 ForestPrediction Forest::Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
                                  int num_threads) const {
   if (trees_.empty()) throw Error("forest prediction: the forest is empty");
-  const FeatureImage image(bgr, depth_mm);
+  const FeatureImage image(bgr, depth_mm, parameters_.probe_smoothing);
   const int width = image.width();
   const int height = image.height();
   const int num_trees = static_cast<int>(trees_.size());
@@ -280,9 +294,9 @@ Forest Forest::Load(const std::string& path) {
   Reader header(path, data.data() + sizeof(kMagic),
                 data.size() - sizeof(kMagic));
   const uint32_t version = header.Get<uint32_t>("format version");
-  if (version != kForestFileVersion) {
+  if (version != 1 && version != kForestFileVersion) {
     throw Error(path + ": forest file format version " +
-                std::to_string(version) + ", this build reads version " +
+                std::to_string(version) + ", this build reads versions 1 to " +
                 std::to_string(kForestFileVersion));
   }
   if (data.size() < sizeof(kMagic) + sizeof(uint32_t) + sizeof(uint64_t)) {
@@ -307,7 +321,7 @@ Forest Forest::Load(const std::string& path) {
     for (int i = 0; i < 3; ++i) object.box_size_mm[i] = r.Get<float>("box");
     forest.objects_.push_back(object);
   }
-  forest.parameters_ = GetParameters(&r);
+  forest.parameters_ = GetParameters(version, &r);
   try {
     forest.parameters_.Validate();
   } catch (const Error& error) {

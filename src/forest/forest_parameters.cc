@@ -24,6 +24,7 @@ void ForestParameters::Validate() const {
           "cells_per_axis must lie in [1, 32]");
   Require(mean_shift_bandwidth_mm > 0.0,
           "mean_shift_bandwidth_mm must be positive");
+  probe_smoothing.Validate();
 }
 
 std::string ForestParameters::ToString() const {
@@ -34,7 +35,8 @@ std::string ForestParameters::ToString() const {
       << " thresholds_per_feature=" << thresholds_per_feature
       << " max_offset_pxm=" << max_offset_pxm
       << " cells_per_axis=" << cells_per_axis
-      << " mean_shift_bandwidth_mm=" << mean_shift_bandwidth_mm;
+      << " mean_shift_bandwidth_mm=" << mean_shift_bandwidth_mm << " "
+      << probe_smoothing.ToString();
   return out.str();
 }
 

@@ -178,7 +178,8 @@ TrainingSet BuildTrainingSet(const BopDataset& dataset,
         }
         const RenderOutput render = renderer->Render(frame.camera, objects);
         LabelledImage& out = labelled[f];
-        out.image = FeatureImage(frame.rgb, frame.depth_mm);
+        out.image =
+            FeatureImage(frame.rgb, frame.depth_mm, options.probe_smoothing);
         cv::Mat any_visible = cv::Mat::zeros(height, width, CV_8UC1);
         Rng image_rng = rng.Fork(static_cast<uint64_t>(f));
         Rng leaf_rng = image_rng.Fork(1);

@@ -6,8 +6,9 @@
 
 namespace posesynth {
 
-FeatureImage::FeatureImage(const cv::Mat& bgr, const cv::Mat& depth_mm)
-    : bgr_(bgr), depth_mm_(depth_mm) {
+FeatureImage::FeatureImage(const cv::Mat& bgr, const cv::Mat& depth_mm,
+                           const ProbeSmoothing& smoothing)
+    : smoothing_(smoothing) {
   if (bgr.type() != CV_8UC3) {
     throw Error("forest feature image: colour must be CV_8UC3 (BGR)");
   }
@@ -19,6 +20,9 @@ FeatureImage::FeatureImage(const cv::Mat& bgr, const cv::Mat& depth_mm)
         "forest feature image: colour and depth must be non-empty and of the "
         "same size");
   }
+  smoothing.Validate();
+  bgr_ = SmoothProbeColor(bgr, smoothing);
+  depth_mm_ = SmoothProbeDepthMm(depth_mm, smoothing);
   width_ = bgr.cols;
   height_ = bgr.rows;
 }

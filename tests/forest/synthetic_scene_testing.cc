@@ -100,12 +100,13 @@ SyntheticScene MakeSyntheticScene(int width, int height, Rng* rng) {
 }
 
 TrainingSet MakeSyntheticTrainingSet(const std::vector<SyntheticScene>& scenes,
-                                     Rng* rng) {
+                                     Rng* rng,
+                                     const ProbeSmoothing& smoothing) {
   TrainingSet set;
   set.objects = SyntheticObjects();
   for (size_t i = 0; i < scenes.size(); ++i) {
     const SyntheticScene& scene = scenes[i];
-    set.images.emplace_back(scene.bgr, scene.depth_mm);
+    set.images.emplace_back(scene.bgr, scene.depth_mm, smoothing);
     std::vector<TrainingPixel> background;
     int num_object_pixels = 0;
     for (int y = 0; y < scene.bgr.rows; ++y) {

@@ -35,9 +35,11 @@ SyntheticScene MakeSyntheticScene(int width, int height, Rng* rng);
 // The objects of the spheres (ids 1 and 2, boxes of the spheres).
 std::vector<ForestObject> SyntheticObjects();
 
-// All object pixels of the scenes and as many random background pixels.
-TrainingSet MakeSyntheticTrainingSet(const std::vector<SyntheticScene>& scenes,
-                                     Rng* rng);
+// All object pixels of the scenes and as many random background pixels,
+// their images filtered by `smoothing`.
+TrainingSet MakeSyntheticTrainingSet(
+    const std::vector<SyntheticScene>& scenes, Rng* rng,
+    const ProbeSmoothing& smoothing = ProbeSmoothing());
 
 }  // namespace testing
 }  // namespace posesynth

@@ -45,7 +45,8 @@ class Forest {
                       int num_threads = 0, bool show_progress = true);
 
   // Per object of objects(), the combined probability and, per tree, the
-  // tree's probability and the object coordinates of its leaf's mode.
+  // tree's probability and the object coordinates of its leaf's mode. The
+  // features probe the images filtered by parameters().probe_smoothing.
   // Rows are processed in parallel (num_threads, 0 = OpenMP's default).
   // Throws posesynth::Error when the images are of the wrong type or size.
   ForestPrediction Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
@@ -80,7 +81,8 @@ class Forest {
   ForestTrainingStatistics statistics_;
 };
 
-// The version Forest::Save writes and Forest::Load accepts.
-inline constexpr uint32_t kForestFileVersion = 1;
+// The version Forest::Save writes. Forest::Load also reads version 1, which
+// predates ProbeSmoothing: its forests probe unfiltered images.
+inline constexpr uint32_t kForestFileVersion = 2;
 
 }  // namespace posesynth

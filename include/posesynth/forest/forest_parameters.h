@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "posesynth/forest/probe_smoothing.h"
+
 namespace posesynth {
 
 // The training parameters of the joint classification-regression forest of
@@ -24,6 +26,9 @@ struct ForestParameters {
   int cells_per_axis = 5;
   // Gaussian kernel of the mean-shift that finds the leaf modes.
   double mean_shift_bandwidth_mm = 25.0;
+  // The filters of the images the features probe (posesynth's; none in
+  // Brachmann et al. 2014). Training images must have been filtered alike.
+  ProbeSmoothing probe_smoothing;
 
   // Throws posesynth::Error naming the parameter that is out of range.
   void Validate() const;

@@ -30,6 +30,9 @@ struct TrainingDataOptions {
   // Meshes rendered for the ground-truth coordinates are decimated to at
   // most this many triangles (0: full meshes).
   int max_render_triangles = 0;
+  // The filters of the images the features will probe: those of the
+  // forest's ForestParameters::probe_smoothing.
+  ProbeSmoothing probe_smoothing;
   int num_threads = 0;  // 0: OpenMP's default; the set does not depend on it
   bool show_progress = true;
 };

@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "posesynth/core/rng.h"
+#include "posesynth/forest/probe_smoothing.h"
 
 namespace posesynth {
 
@@ -15,12 +16,16 @@ namespace posesynth {
 inline constexpr float kBackgroundDepthMm = 10000.0f;
 
 // An RGB-D image as the forest's features read it: colour CV_8UC3 (BGR) and
-// depth CV_32FC1 in mm (0 or not finite = no depth), of the same size.
+// depth CV_32FC1 in mm (0 or not finite = no depth), of the same size,
+// filtered by `smoothing` (ProbeSmoothing; none by default). The pixels with
+// depth are those of the unfiltered depth image.
 class FeatureImage {
  public:
   FeatureImage() = default;
-  // Throws posesynth::Error when the types or sizes are wrong.
-  FeatureImage(const cv::Mat& bgr, const cv::Mat& depth_mm);
+  // Throws posesynth::Error when the types or sizes are wrong or the
+  // smoothing is out of range.
+  FeatureImage(const cv::Mat& bgr, const cv::Mat& depth_mm,
+               const ProbeSmoothing& smoothing = ProbeSmoothing());
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -39,18 +44,19 @@ class FeatureImage {
     if (x < 0 || y < 0 || x >= width_ || y >= height_) return 0.0f;
     return bgr_.ptr<uint8_t>(y)[3 * x + channel];
   }
-  // The depth of pixel (x, y) itself, 0 when it has none (x, y inside).
+  // The (filtered) depth of pixel (x, y) itself, D(p) of the features; 0
+  // or not finite when it has none (x, y inside).
   float DepthMm(int x, int y) const { return depth_row(y)[x]; }
   bool HasDepth(int x, int y) const;
 
-  const cv::Mat& bgr() const { return bgr_; }
-  const cv::Mat& depth_mm() const { return depth_mm_; }
+  const ProbeSmoothing& smoothing() const { return smoothing_; }
 
  private:
   const float* depth_row(int y) const { return depth_mm_.ptr<float>(y); }
 
   cv::Mat bgr_;
   cv::Mat depth_mm_;
+  ProbeSmoothing smoothing_;
   int width_ = 0;
   int height_ = 0;
 };
