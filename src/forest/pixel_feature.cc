@@ -23,11 +23,22 @@ FeatureImage::FeatureImage(const cv::Mat& bgr, const cv::Mat& depth_mm,
   smoothing.Validate();
   bgr_ = SmoothProbeColor(bgr, smoothing);
   depth_mm_ = SmoothProbeDepthMm(depth_mm, smoothing);
+  if (depth_mm_.data != depth_mm.data) {
+    has_depth_.create(depth_mm.size(), CV_8UC1);
+    for (int y = 0; y < depth_mm.rows; ++y) {
+      const float* raw = depth_mm.ptr<float>(y);
+      uint8_t* out = has_depth_.ptr<uint8_t>(y);
+      for (int x = 0; x < depth_mm.cols; ++x) {
+        out[x] = std::isfinite(raw[x]) && raw[x] > 0.0f;
+      }
+    }
+  }
   width_ = bgr.cols;
   height_ = bgr.rows;
 }
 
 bool FeatureImage::HasDepth(int x, int y) const {
+  if (!has_depth_.empty()) return has_depth_.ptr<uint8_t>(y)[x] != 0;
   const float depth = depth_row(y)[x];
   return std::isfinite(depth) && depth > 0.0f;
 }

@@ -53,9 +53,7 @@ cv::Mat SmoothProbeDepthMm(const cv::Mat& depth_mm,
     const float* raw = holes_zero.ptr<float>(y);
     float* out = median.ptr<float>(y);
     for (int x = 0; x < median.cols; ++x) {
-      if (raw[x] <= 0.0f) {
-        out[x] = 0.0f;  // a hole stays a hole
-      } else if (out[x] <= 0.0f) {
+      if (raw[x] > 0.0f && out[x] <= 0.0f) {
         out[x] = raw[x];  // mostly holes around: the pixel's own depth
       }
     }

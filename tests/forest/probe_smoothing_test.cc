@@ -49,7 +49,7 @@ TEST(ProbeSmoothingTest, ColourBlurAttenuatesASinglePixelSpike) {
   EXPECT_EQ(blurred.ProbeColor(0, 0, 2), 100.0f);
 }
 
-TEST(ProbeSmoothingTest, DepthMedianRemovesSpikesAndKeepsEdgesAndHoles) {
+TEST(ProbeSmoothingTest, DepthMedianRemovesSpikesFillsHolesAndKeepsEdges) {
   // A plane at 800 mm whose right half steps to 900 mm, a spike of +40 mm,
   // a hole (0), a NaN, and a pixel with depth inside a block of holes.
   cv::Mat depth(20, 20, CV_32FC1, cv::Scalar(kPlaneMm));
@@ -61,15 +61,18 @@ TEST(ProbeSmoothingTest, DepthMedianRemovesSpikesAndKeepsEdgesAndHoles) {
   depth.at<float>(16, 16) = 905.0f;
   const cv::Mat filtered = SmoothProbeDepthMm(depth, Smoothing(0.0, 3));
   EXPECT_EQ(filtered.at<float>(5, 4), kPlaneMm);
-  EXPECT_EQ(filtered.at<float>(12, 4), 0.0f);
-  EXPECT_EQ(filtered.at<float>(14, 4), 0.0f);
+  // Single holes amid depth are filled; a block of holes keeps its inside.
+  EXPECT_EQ(filtered.at<float>(12, 4), kPlaneMm);
+  EXPECT_EQ(filtered.at<float>(14, 4), kPlaneMm);
+  EXPECT_EQ(filtered.at<float>(15, 15), 0.0f);
   EXPECT_EQ(filtered.at<float>(16, 16), 905.0f);
   // The median keeps the step: each side of it keeps its depth.
   for (int y = 0; y < 10; ++y) {
     EXPECT_EQ(filtered.at<float>(y, 9), kPlaneMm);
     EXPECT_EQ(filtered.at<float>(y, 10), 900.0f);
   }
-  // The pixels with depth are those of the unfiltered image.
+  // The pixels with depth are those of the unfiltered image, but the
+  // probes read the filled holes.
   const FeatureImage raw(cv::Mat(20, 20, CV_8UC3, cv::Scalar(0, 0, 0)), depth);
   const FeatureImage smoothed(cv::Mat(20, 20, CV_8UC3, cv::Scalar(0, 0, 0)),
                               depth, Smoothing(0.0, 5));
@@ -78,7 +81,10 @@ TEST(ProbeSmoothingTest, DepthMedianRemovesSpikesAndKeepsEdgesAndHoles) {
       EXPECT_EQ(smoothed.HasDepth(x, y), raw.HasDepth(x, y)) << x << "," << y;
     }
   }
-  EXPECT_EQ(smoothed.ProbeDepthMm(4, 12), kBackgroundDepthMm);
+  EXPECT_EQ(raw.ProbeDepthMm(4, 12), kBackgroundDepthMm);
+  EXPECT_EQ(smoothed.ProbeDepthMm(4, 12), kPlaneMm);
+  EXPECT_FALSE(smoothed.HasDepth(4, 12));
+  EXPECT_EQ(smoothed.ProbeDepthMm(15, 15), kBackgroundDepthMm);
   EXPECT_EQ(smoothed.smoothing(), Smoothing(0.0, 5));
 }
 

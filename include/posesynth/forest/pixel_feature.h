@@ -17,8 +17,9 @@ inline constexpr float kBackgroundDepthMm = 10000.0f;
 
 // An RGB-D image as the forest's features read it: colour CV_8UC3 (BGR) and
 // depth CV_32FC1 in mm (0 or not finite = no depth), of the same size,
-// filtered by `smoothing` (ProbeSmoothing; none by default). The pixels with
-// depth are those of the unfiltered depth image.
+// filtered by `smoothing` (ProbeSmoothing; none by default) for the probes.
+// The pixels with depth (HasDepth) are those of the unfiltered depth image,
+// even where the filter fills a hole.
 class FeatureImage {
  public:
   FeatureImage() = default;
@@ -47,6 +48,7 @@ class FeatureImage {
   // The (filtered) depth of pixel (x, y) itself, D(p) of the features; 0
   // or not finite when it has none (x, y inside).
   float DepthMm(int x, int y) const { return depth_row(y)[x]; }
+  // Whether the unfiltered depth image has depth at (x, y) (x, y inside).
   bool HasDepth(int x, int y) const;
 
   const ProbeSmoothing& smoothing() const { return smoothing_; }
@@ -56,6 +58,9 @@ class FeatureImage {
 
   cv::Mat bgr_;
   cv::Mat depth_mm_;
+  // CV_8UC1, 1 where the unfiltered depth has depth; only when the depth is
+  // filtered (else HasDepth reads depth_mm_).
+  cv::Mat has_depth_;
   ProbeSmoothing smoothing_;
   int width_ = 0;
   int height_ = 0;

@@ -18,9 +18,10 @@ struct ProbeSmoothing {
   // Gaussian blur of the colour image, sigma in pixels; 0: none.
   double color_sigma_px = 0.0;
   // Median of the depth image over a window of this many pixels a side (3
-  // or 5; 0: none). Holes count as depth 0 in the window; a pixel with
-  // depth keeps its own where the median is 0, and a hole stays a hole, so
-  // the pixels with depth are those of the unfiltered image.
+  // or 5; 0: none), holes counting as depth 0: it removes the noise of
+  // single pixels and fills the holes (Kinect dropouts) that have depth on
+  // most of their window, which probes would otherwise read as background
+  // 10 m away. A pixel with depth keeps its own where the median is 0.
   int depth_median_px = 0;
 
   bool enabled() const { return color_sigma_px > 0.0 || depth_median_px > 0; }
@@ -40,7 +41,7 @@ struct ProbeSmoothing {
 // The colour image the probes read: bgr (CV_8UC3) blurred, or bgr itself.
 cv::Mat SmoothProbeColor(const cv::Mat& bgr, const ProbeSmoothing& smoothing);
 // The depth image the probes read: depth_mm (CV_32FC1, mm, 0 or not finite
-// = no depth) median-filtered as above, or depth_mm itself.
+// = no depth) median-filtered as above (0 = no depth), or depth_mm itself.
 cv::Mat SmoothProbeDepthMm(const cv::Mat& depth_mm,
                            const ProbeSmoothing& smoothing);
 
