@@ -1,8 +1,10 @@
 // The forest of Brachmann et al. 2014 at the paper's size: training time and
-// memory per million training pixels, and prediction time for a 640x480
-// frame with 3 trees on 1 and 2 threads. The data: a synthetic train and
-// test split of LM-O objects 1 and 5 (posesynth_generate's generator) at
-// 640x480, generated into the working directory on first use.
+// memory per million training pixels, prediction time for a 640x480
+// frame with 3 trees on 1 and 2 threads, and what the probe smoothing of
+// configs/paper.flags adds to each prediction (filtering the frame). The data:
+// a synthetic train and test split of LM-O objects 1 and 5
+// (posesynth_generate's generator) at 640x480, generated into the working
+// directory on first use.
 //
 //   build/tests/forest_benchmark --benchmark_counters_tabular=true
 
@@ -115,6 +117,29 @@ void BM_Predict640x480(benchmark::State& state) {
   state.counters["threads"] = static_cast<double>(state.range(0));
 }
 BENCHMARK(BM_Predict640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// The images a 640x480 frame's probes read: unfiltered (Arg 0) or with the
+// colour blurred by sigma 2 px and the depth median-filtered over 5x5 px
+// (Arg 1), as Forest::Predict builds them.
+void BM_FeatureImage640x480(benchmark::State& state) {
+  const int scene_id = Dataset().SceneIds("test").front();
+  const Frame frame = Dataset().LoadFrame(
+      "test", scene_id, Dataset().ImageIds("test", scene_id).front());
+  ProbeSmoothing smoothing;
+  if (state.range(0) != 0) {
+    smoothing.color_sigma_px = 2.0;
+    smoothing.depth_median_px = 5;
+  }
+  for (auto _ : state) {
+    const FeatureImage image(frame.rgb, frame.depth_mm, smoothing);
+    benchmark::DoNotOptimize(image.width());
+  }
+  state.counters["smoothing"] = static_cast<double>(state.range(0));
+}
+BENCHMARK(BM_FeatureImage640x480)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace posesynth
