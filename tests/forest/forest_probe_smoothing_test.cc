@@ -173,7 +173,7 @@ TEST_F(ForestProbeSmoothingTest, VersionOneFilesLoadUnfiltered) {
   const Forest loaded = Forest::Load(old_path);
   EXPECT_EQ(loaded.parameters().ToString(),
             unfiltered_->parameters().ToString());
-  EXPECT_FALSE(loaded.parameters().probe_smoothing.enabled());
+  EXPECT_EQ(loaded.parameters().probe_smoothing, ProbeSmoothing());
   const SyntheticScene& scene = test_scenes_->front();
   const ForestPrediction a = unfiltered_->Predict(scene.bgr, scene.depth_mm);
   const ForestPrediction b = loaded.Predict(scene.bgr, scene.depth_mm);

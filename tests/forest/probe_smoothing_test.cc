@@ -23,11 +23,8 @@ ProbeSmoothing Smoothing(double color_sigma_px, int depth_median_px) {
 TEST(ProbeSmoothingTest, OffLeavesTheImagesAsTheyAre) {
   const cv::Mat bgr(20, 30, CV_8UC3, cv::Scalar(10, 20, 30));
   const cv::Mat depth(20, 30, CV_32FC1, cv::Scalar(kPlaneMm));
-  EXPECT_FALSE(ProbeSmoothing().enabled());
   EXPECT_EQ(SmoothProbeColor(bgr, ProbeSmoothing()).data, bgr.data);
   EXPECT_EQ(SmoothProbeDepthMm(depth, ProbeSmoothing()).data, depth.data);
-  EXPECT_TRUE(Smoothing(1.0, 0).enabled());
-  EXPECT_TRUE(Smoothing(0.0, 3).enabled());
 }
 
 // A single noisy pixel of +90 on a flat grey image: a probe reading it

@@ -24,7 +24,6 @@ struct ProbeSmoothing {
   // 10 m away. A pixel with depth keeps its own where the median is 0.
   int depth_median_px = 0;
 
-  bool enabled() const { return color_sigma_px > 0.0 || depth_median_px > 0; }
   // Throws posesynth::Error naming the value out of range.
   void Validate() const;
   // "probe_color_sigma_px=2 probe_depth_median_px=5".
