@@ -29,15 +29,18 @@ ProbeSmoothing Filters() {
   return smoothing;
 }
 
-// The CI-sized parameters of forest_test.cc.
+// SmallForestParameters with the given filters.
 ForestParameters SmallParameters(const ProbeSmoothing& smoothing) {
-  ForestParameters parameters;
-  parameters.max_depth = 20;
-  parameters.min_samples_per_node = 10;
-  parameters.features_per_node = 100;
-  parameters.max_offset_pxm = 6.0;
+  ForestParameters parameters = testing::SmallForestParameters();
   parameters.probe_smoothing = smoothing;
   return parameters;
+}
+
+// Both forests give the same prediction of the scene, bit for bit.
+void ExpectSamePrediction(const Forest& a, const Forest& b,
+                          const SyntheticScene& scene) {
+  EXPECT_TRUE(testing::SamePrediction(a.Predict(scene.bgr, scene.depth_mm),
+                                      b.Predict(scene.bgr, scene.depth_mm)));
 }
 
 std::string ReadBytes(const std::string& path) {
@@ -81,14 +84,7 @@ TEST_F(ForestProbeSmoothingTest, TheFileRecordsTheFilters) {
   filtered_->Save(path);
   const Forest loaded = Forest::Load(path);
   EXPECT_EQ(loaded.parameters().probe_smoothing, Filters());
-  const SyntheticScene& scene = test_scenes_->front();
-  const ForestPrediction a = filtered_->Predict(scene.bgr, scene.depth_mm);
-  const ForestPrediction b = loaded.Predict(scene.bgr, scene.depth_mm);
-  for (size_t k = 0; k < a.objects.size(); ++k) {
-    EXPECT_EQ(cv::norm(a.objects[k].probability, b.objects[k].probability,
-                       cv::NORM_INF),
-              0.0);
-  }
+  ExpectSamePrediction(*filtered_, loaded, test_scenes_->front());
 }
 
 TEST_F(ForestProbeSmoothingTest, PredictionProbesTheFilteredImages) {
@@ -174,14 +170,7 @@ TEST_F(ForestProbeSmoothingTest, VersionOneFilesLoadUnfiltered) {
   EXPECT_EQ(loaded.parameters().ToString(),
             unfiltered_->parameters().ToString());
   EXPECT_EQ(loaded.parameters().probe_smoothing, ProbeSmoothing());
-  const SyntheticScene& scene = test_scenes_->front();
-  const ForestPrediction a = unfiltered_->Predict(scene.bgr, scene.depth_mm);
-  const ForestPrediction b = loaded.Predict(scene.bgr, scene.depth_mm);
-  for (size_t k = 0; k < a.objects.size(); ++k) {
-    EXPECT_EQ(cv::norm(a.objects[k].probability, b.objects[k].probability,
-                       cv::NORM_INF),
-              0.0);
-  }
+  ExpectSamePrediction(*unfiltered_, loaded, test_scenes_->front());
 }
 
 }  // namespace

@@ -16,23 +16,12 @@ namespace {
 
 using testing::MakeSyntheticScene;
 using testing::MakeSyntheticTrainingSet;
+using testing::SamePrediction;
+using testing::SmallForestParameters;
 using testing::SyntheticScene;
 
 constexpr int kWidth = 96;
 constexpr int kHeight = 72;
-
-// A CI-sized forest: the paper's 3 trees and 5x5x5 grid, fewer features and
-// a smaller offset range (the images have a focal length of 160 px instead
-// of Kinect's 575, so 6 px*m span about the same 37 mm as 20 px*m there).
-ForestParameters SmallParameters() {
-  ForestParameters parameters;
-  parameters.num_trees = 3;
-  parameters.max_depth = 20;
-  parameters.min_samples_per_node = 10;
-  parameters.features_per_node = 100;
-  parameters.max_offset_pxm = 6.0;
-  return parameters;
-}
 
 class ForestTest : public ::testing::Test {
  protected:
@@ -46,7 +35,8 @@ class ForestTest : public ::testing::Test {
       test_scenes_->push_back(MakeSyntheticScene(kWidth, kHeight, &rng));
     }
     *training_set_ = MakeSyntheticTrainingSet(train, &rng);
-    *forest_ = Forest::Train(*training_set_, SmallParameters(), 42, 2, false);
+    *forest_ =
+        Forest::Train(*training_set_, SmallForestParameters(), 42, 2, false);
   }
 
   static std::string TempPath(const std::string& name) {
@@ -68,35 +58,6 @@ class ForestTest : public ::testing::Test {
   static inline TrainingSet* training_set_ = new TrainingSet();
   static inline Forest* forest_ = new Forest();
 };
-
-bool SameBits(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  for (int y = 0; y < a.rows; ++y) {
-    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) {
-      return false;
-    }
-  }
-  return true;
-}
-
-bool SamePrediction(const ForestPrediction& a, const ForestPrediction& b) {
-  if (a.objects.size() != b.objects.size()) return false;
-  for (size_t k = 0; k < a.objects.size(); ++k) {
-    const ObjectPrediction& pa = a.objects[k];
-    const ObjectPrediction& pb = b.objects[k];
-    if (pa.obj_id != pb.obj_id || !SameBits(pa.probability, pb.probability) ||
-        pa.num_trees() != pb.num_trees()) {
-      return false;
-    }
-    for (int t = 0; t < pa.num_trees(); ++t) {
-      if (!SameBits(pa.tree_probability[t], pb.tree_probability[t]) ||
-          !SameBits(pa.tree_coordinates_mm[t], pb.tree_coordinates_mm[t])) {
-        return false;
-      }
-    }
-  }
-  return true;
-}
 
 TEST_F(ForestTest, SegmentsAndRegressesCoordinatesOnHeldOutScenes) {
   for (int k = 0; k < testing::kNumSyntheticObjects; ++k) {
@@ -199,7 +160,7 @@ TEST_F(ForestTest, PixelsWithoutDepthGetNoPrediction) {
 TEST_F(ForestTest, TrainingDependsOnTheSeedNotOnTheThreads) {
   TrainingSet small = *training_set_;
   small.pixels.resize(small.pixels.size() / 4);
-  ForestParameters parameters = SmallParameters();
+  ForestParameters parameters = SmallForestParameters();
   parameters.features_per_node = 40;
   const std::string one = TempPath("one_thread.bin");
   const std::string two = TempPath("two_threads.bin");
@@ -222,7 +183,7 @@ TEST_F(ForestTest, SaveLoadPredictIsBitIdentical) {
   EXPECT_EQ(loaded.seed(), 42u);
   EXPECT_EQ(loaded.num_training_pixels(),
             static_cast<int64_t>(training_set_->pixels.size()));
-  EXPECT_EQ(loaded.parameters().ToString(), SmallParameters().ToString());
+  EXPECT_EQ(loaded.parameters().ToString(), SmallForestParameters().ToString());
   ASSERT_EQ(loaded.objects().size(), 2u);
   EXPECT_EQ(loaded.objects()[1].obj_id, 2);
   EXPECT_EQ(loaded.objects()[1].box_size_mm, forest_->objects()[1].box_size_mm);

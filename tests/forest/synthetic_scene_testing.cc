@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
 
 namespace posesynth {
 namespace testing {
@@ -28,6 +29,16 @@ cv::Vec3b WallColor(float x_mm, float y_mm) {
   return cv::Vec3b(static_cast<uint8_t>(60 + 40 * v),
                    static_cast<uint8_t>(200 - 30 * v),
                    static_cast<uint8_t>(100 + 20 * ((v * 3) % 5)));
+}
+
+bool SameBits(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  for (int y = 0; y < a.rows; ++y) {
+    if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -97,6 +108,35 @@ SyntheticScene MakeSyntheticScene(int width, int height, Rng* rng) {
     }
   }
   return scene;
+}
+
+bool SamePrediction(const ForestPrediction& a, const ForestPrediction& b) {
+  if (a.objects.size() != b.objects.size()) return false;
+  for (size_t k = 0; k < a.objects.size(); ++k) {
+    const ObjectPrediction& pa = a.objects[k];
+    const ObjectPrediction& pb = b.objects[k];
+    if (pa.obj_id != pb.obj_id || !SameBits(pa.probability, pb.probability) ||
+        pa.num_trees() != pb.num_trees()) {
+      return false;
+    }
+    for (int t = 0; t < pa.num_trees(); ++t) {
+      if (!SameBits(pa.tree_probability[t], pb.tree_probability[t]) ||
+          !SameBits(pa.tree_coordinates_mm[t], pb.tree_coordinates_mm[t])) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+ForestParameters SmallForestParameters() {
+  ForestParameters parameters;
+  parameters.num_trees = 3;
+  parameters.max_depth = 20;
+  parameters.min_samples_per_node = 10;
+  parameters.features_per_node = 100;
+  parameters.max_offset_pxm = 6.0;
+  return parameters;
 }
 
 TrainingSet MakeSyntheticTrainingSet(const std::vector<SyntheticScene>& scenes,

@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "posesynth/core/rng.h"
+#include "posesynth/forest/forest_parameters.h"
+#include "posesynth/forest/forest_prediction.h"
 #include "posesynth/forest/training_set.h"
 
 namespace posesynth {
@@ -34,6 +36,15 @@ SyntheticScene MakeSyntheticScene(int width, int height, Rng* rng);
 
 // The objects of the spheres (ids 1 and 2, boxes of the spheres).
 std::vector<ForestObject> SyntheticObjects();
+
+// A CI-sized forest for these scenes: the paper's 3 trees and 5x5x5 grid,
+// fewer features and a smaller offset range (the images have a focal length
+// of 160 px instead of Kinect's 575, so 6 px*m span about the same 37 mm as
+// 20 px*m there).
+ForestParameters SmallForestParameters();
+
+// Whether two predictions are bit for bit the same (NaN included).
+bool SamePrediction(const ForestPrediction& a, const ForestPrediction& b);
 
 // All object pixels of the scenes and as many random background pixels,
 // their images filtered by `smoothing`.
