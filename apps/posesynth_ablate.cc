@@ -28,6 +28,7 @@
 
 #include "app_flags.h"
 #include "estimate_flags.h"
+#include "forest_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
@@ -117,7 +118,7 @@ int Run() {
               FLAGS_energy.c_str(),
               gflags::CommandlineFlagsIntoString().c_str());
 
-  const Forest forest = Forest::Load(FLAGS_ablate_forest);
+  const Forest forest = LoadForestWithFlags(FLAGS_ablate_forest);
   std::map<int, ObjectModel> models, eval_models;
   std::map<int, std::unique_ptr<PoseErrors>> errors;
   for (const int obj_id : obj_ids) {

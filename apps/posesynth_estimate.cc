@@ -31,6 +31,7 @@
 
 #include "app_flags.h"
 #include "estimate_flags.h"
+#include "forest_flags.h"
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
@@ -133,7 +134,7 @@ int Run() {
   setenv("LP_NUM_THREADS", "0", 0);
 
   const BopDataset dataset(FLAGS_dataset);
-  const Forest forest = Forest::Load(FLAGS_forest);
+  const Forest forest = LoadForestWithFlags(FLAGS_forest);
   std::vector<int> obj_ids = ParseIds(FLAGS_objects);
   if (obj_ids.empty()) {
     for (const ForestObject& object : forest.objects()) {

@@ -21,6 +21,7 @@
 #include <memory>
 
 #include "app_flags.h"
+#include "forest_flags.h"
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
@@ -129,7 +130,7 @@ int Run() {
   ::mkdir(FLAGS_cnn_output_dir.c_str(), 0755);
   const std::string out = FLAGS_cnn_output_dir + "/";
 
-  const Forest forest = Forest::Load(FLAGS_cnn_forest);
+  const Forest forest = LoadForestWithFlags(FLAGS_cnn_forest);
   const BopDataset train_dataset(FLAGS_cnn_train_dataset);
   const BopDataset val_dataset(FLAGS_cnn_val_dataset);
   const ObjectModel train_model =

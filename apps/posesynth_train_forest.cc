@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "app_flags.h"
+#include "forest_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_evaluation.h"
@@ -236,6 +237,11 @@ int Run() {
   }
   stats["seed"] = forest.seed();
   stats["parameters"] = forest.parameters().ToString();
+  forest.set_neighbourhood_consensus(NeighbourhoodConsensusFromFlags());
+  stats["neighbourhood_consensus"] =
+      forest.neighbourhood_consensus().ToString();
+  std::cout << "predicting with " << forest.neighbourhood_consensus().ToString()
+            << "\n";
 
   if (!FLAGS_forest_eval_split.empty()) {
     const std::vector<ObjectForestAccuracy> accuracies = EvaluateForest(

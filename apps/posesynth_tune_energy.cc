@@ -26,6 +26,7 @@
 
 #include "app_flags.h"
 #include "estimate_flags.h"
+#include "forest_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/eval/pose_errors.h"
@@ -58,7 +59,7 @@ int Run() {
     throw Error("--dataset and --forest are required");
   }
   const BopDataset dataset(FLAGS_dataset);
-  const Forest forest = Forest::Load(FLAGS_forest);
+  const Forest forest = LoadForestWithFlags(FLAGS_forest);
   std::set<int> wanted;
   std::stringstream ids(FLAGS_objects);
   for (std::string item; std::getline(ids, item, ',');) {

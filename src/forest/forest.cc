@@ -184,6 +184,7 @@ ForestPrediction Forest::Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
     }
   }
 
+  cv::Mat has_depth = cv::Mat::zeros(height, width, CV_8UC1);
   const int threads = num_threads > 0 ? num_threads : omp_get_max_threads();
 #pragma omp parallel num_threads(threads)
   {
@@ -193,6 +194,7 @@ ForestPrediction Forest::Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
     for (int y = 0; y < height; ++y) {
       for (int x = 0; x < width; ++x) {
         if (!image.HasDepth(x, y)) continue;
+        has_depth.ptr<uint8_t>(y)[x] = 1;
         const float depth = image.DepthMm(x, y);
         for (int t = 0; t < num_trees; ++t) {
           leaves[t] =
@@ -228,7 +230,15 @@ ForestPrediction Forest::Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
       }
     }
   }
+  ApplyNeighbourhoodConsensus(neighbourhood_consensus_, has_depth, threads,
+                              &prediction);
   return prediction;
+}
+
+void Forest::set_neighbourhood_consensus(
+    const NeighbourhoodConsensus& consensus) {
+  consensus.Validate();
+  neighbourhood_consensus_ = consensus;
 }
 
 void Forest::Save(const std::string& path) const {

@@ -1,7 +1,8 @@
 // The forest of Brachmann et al. 2014 at the paper's size: training time and
 // memory per million training pixels, prediction time for a 640x480
-// frame with 3 trees on 1 and 2 threads, and what the probe smoothing of
-// configs/paper.flags adds to each prediction (filtering the frame). The data:
+// frame with 3 trees on 1 and 2 threads, and what the probe smoothing and the
+// neighbourhood consensus of configs/paper.flags add to each prediction. The
+// data:
 // a synthetic train and test split of LM-O objects 1 and 5
 // (posesynth_generate's generator) at 640x480, generated into the working
 // directory on first use.
@@ -99,12 +100,19 @@ void BM_TrainPaperForest(benchmark::State& state) {
 }
 BENCHMARK(BM_TrainPaperForest)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1);
 
+// Args: threads, and the radius of the neighbourhood consensus (0: off; 5:
+// configs/paper.flags' 5 px, 30 mm, p >= 0.3).
 void BM_Predict640x480(benchmark::State& state) {
   if (!PaperForest()) {
     PaperForest() = std::make_unique<Forest>(
         Forest::Train(Training(), ForestParameters(), 1, 0, false));
   }
-  const Forest& forest = *PaperForest();
+  Forest forest = *PaperForest();
+  NeighbourhoodConsensus consensus;
+  consensus.radius_px = static_cast<int>(state.range(1));
+  consensus.inlier_mm = 30.0f;
+  consensus.min_probability = 0.3f;
+  forest.set_neighbourhood_consensus(consensus);
   const int scene_id = Dataset().SceneIds("test").front();
   const Frame frame = Dataset().LoadFrame(
       "test", scene_id, Dataset().ImageIds("test", scene_id).front());
@@ -115,8 +123,14 @@ void BM_Predict640x480(benchmark::State& state) {
   }
   state.counters["trees"] = forest.trees().size();
   state.counters["threads"] = static_cast<double>(state.range(0));
+  state.counters["consensus_px"] = static_cast<double>(state.range(1));
 }
-BENCHMARK(BM_Predict640x480)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Predict640x480)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 5})
+    ->Args({2, 5})
+    ->Unit(benchmark::kMillisecond);
 
 // The images a 640x480 frame's probes read: unfiltered (Arg 0) or with the
 // colour blurred by sigma 2 px and the depth median-filtered over 5x5 px

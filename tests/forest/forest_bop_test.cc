@@ -225,5 +225,38 @@ TEST_F(ForestBopTest, SegmentsAndRegressesHeldOutScenesFarAboveTrivial) {
   }
 }
 
+TEST_F(ForestBopTest, NeighbourhoodConsensusSmoothsTheHeldOutPrediction) {
+  const BopDataset dataset(*root_);
+  Forest forest = *forest_;
+  const std::vector<ObjectForestAccuracy> raw =
+      EvaluateForest(forest, dataset, "test", 0, 3000, 2, false);
+  NeighbourhoodConsensus consensus;
+  consensus.radius_px = 1;
+  consensus.inlier_mm = 30.0f;
+  consensus.min_probability = 0.3f;
+  forest.set_neighbourhood_consensus(consensus);
+  const std::vector<ObjectForestAccuracy> filtered =
+      EvaluateForest(forest, dataset, "test", 0, 3000, 2, false);
+  ASSERT_EQ(raw.size(), filtered.size());
+  for (size_t k = 0; k < raw.size(); ++k) {
+    std::printf(
+        "obj %d: IoU %.3f -> %.3f, within 2 cm %.3f -> %.3f, neighbours "
+        "jumping %.3f -> %.3f\n",
+        raw[k].obj_id, raw[k].iou, filtered[k].iou, raw[k].within_20mm,
+        filtered[k].within_20mm, raw[k].jump_share, filtered[k].jump_share);
+    // This deterministic configuration measured, cat / driller: IoU 0.63 ->
+    // 0.75 / 0.47 -> 0.59, within 2 cm 0.35 -> 0.50 / 0.11 -> 0.16, and
+    // neighbours jumping 0.77 -> 0.32 / 0.81 -> 0.57. The floors ask for
+    // clear gains, a third to a half of those measured: the consensus must
+    // segment better, put a tenth more pixels within 2 cm and remove a
+    // seventh of the jumps.
+    EXPECT_GT(filtered[k].iou, raw[k].iou + 0.03) << "obj " << raw[k].obj_id;
+    EXPECT_GT(filtered[k].within_20mm, 1.1 * raw[k].within_20mm)
+        << "obj " << raw[k].obj_id;
+    EXPECT_LT(filtered[k].jump_share, 0.85 * raw[k].jump_share)
+        << "obj " << raw[k].obj_id;
+  }
+}
+
 }  // namespace
 }  // namespace posesynth

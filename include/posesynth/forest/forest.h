@@ -8,6 +8,7 @@
 #include "posesynth/forest/decision_tree.h"
 #include "posesynth/forest/forest_parameters.h"
 #include "posesynth/forest/forest_prediction.h"
+#include "posesynth/forest/neighbourhood_consensus.h"
 #include "posesynth/forest/training_set.h"
 
 namespace posesynth {
@@ -46,9 +47,11 @@ class Forest {
 
   // Per object of objects(), the combined probability and, per tree, the
   // tree's probability and the object coordinates of its leaf's mode. The
-  // features probe the images filtered by parameters().probe_smoothing.
-  // Rows are processed in parallel (num_threads, 0 = OpenMP's default).
-  // Throws posesynth::Error when the images are of the wrong type or size.
+  // features probe the images filtered by parameters().probe_smoothing, and
+  // the prediction is filtered by neighbourhood_consensus() when it is
+  // enabled. Rows are processed in parallel (num_threads, 0 = OpenMP's
+  // default). Throws posesynth::Error when the images are of the wrong type or
+  // size.
   ForestPrediction Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
                            int num_threads = 0) const;
 
@@ -64,6 +67,12 @@ class Forest {
 
   const std::vector<ForestObject>& objects() const { return objects_; }
   const ForestParameters& parameters() const { return parameters_; }
+  // A setting of prediction, not of training: off after Train and Load.
+  // Throws posesynth::Error when consensus is invalid.
+  void set_neighbourhood_consensus(const NeighbourhoodConsensus& consensus);
+  const NeighbourhoodConsensus& neighbourhood_consensus() const {
+    return neighbourhood_consensus_;
+  }
   uint64_t seed() const { return seed_; }
   int64_t num_training_pixels() const { return num_training_pixels_; }
   const std::vector<DecisionTree>& trees() const { return trees_; }
@@ -79,6 +88,7 @@ class Forest {
   int64_t num_training_pixels_ = 0;
   std::vector<DecisionTree> trees_;
   ForestTrainingStatistics statistics_;
+  NeighbourhoodConsensus neighbourhood_consensus_;
 };
 
 // The version Forest::Save writes. Forest::Load also reads version 1, which
