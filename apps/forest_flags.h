@@ -16,9 +16,9 @@
 // (posesynth's addition, NeighbourhoodConsensus).
 DEFINE_int32(forest_consensus_radius_px, 0,
              "neighbourhood consensus window radius, px (0: off)");
-DEFINE_double(forest_consensus_inlier_mm, 20.0,
+DEFINE_double(forest_consensus_inlier_mm, 30.0,
               "consensus: coordinates this close to the median are averaged");
-DEFINE_double(forest_consensus_min_probability, 0.1,
+DEFINE_double(forest_consensus_min_probability, 0.3,
               "consensus: pixels below this object probability do not vote "
               "on coordinates");
 DEFINE_bool(forest_consensus_smooth_probability, true,

@@ -19,7 +19,7 @@ bool IsFinite(const cv::Vec3f& c) {
 }
 
 // The robust mean of the window's coordinates around their per-axis median,
-// for every pixel where some tree holds a mode.
+// for every likely pixel where some tree holds a mode.
 void FilterCoordinates(const NeighbourhoodConsensus& consensus, int threads,
                        ObjectPrediction* object) {
   const int trees = object->num_trees();
@@ -37,6 +37,11 @@ void FilterCoordinates(const NeighbourhoodConsensus& consensus, int threads,
 #pragma omp for schedule(dynamic, 8)
     for (int y = 0; y < rows; ++y) {
       for (int x = 0; x < cols; ++x) {
+        // A pixel unlikely the object keeps its coordinates: it would
+        // otherwise take those of the object beside it.
+        if (!(probability.ptr<float>(y)[x] >= consensus.min_probability)) {
+          continue;
+        }
         bool voted = false;
         for (int t = 0; t < trees && !voted; ++t) {
           voted = IsFinite(raw[t].at<cv::Vec3f>(y, x));
@@ -170,13 +175,14 @@ void ApplyNeighbourhoodConsensus(const NeighbourhoodConsensus& consensus,
                   cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
   }
   for (ObjectPrediction& object : prediction->objects) {
-    if (object.num_trees() > 0) FilterCoordinates(consensus, threads, &object);
-    if (!consensus.smooth_probability) continue;
-    object.probability = MeanOverDepth(object.probability, depth_weight,
-                                       depth_count, consensus.radius_px);
-    for (cv::Mat& p : object.tree_probability) {
-      p = MeanOverDepth(p, depth_weight, depth_count, consensus.radius_px);
+    if (consensus.smooth_probability) {
+      object.probability = MeanOverDepth(object.probability, depth_weight,
+                                         depth_count, consensus.radius_px);
+      for (cv::Mat& p : object.tree_probability) {
+        p = MeanOverDepth(p, depth_weight, depth_count, consensus.radius_px);
+      }
     }
+    if (object.num_trees() > 0) FilterCoordinates(consensus, threads, &object);
   }
 }
 

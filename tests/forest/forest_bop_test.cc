@@ -245,8 +245,8 @@ TEST_F(ForestBopTest, NeighbourhoodConsensusSmoothsTheHeldOutPrediction) {
         raw[k].obj_id, raw[k].iou, filtered[k].iou, raw[k].within_20mm,
         filtered[k].within_20mm, raw[k].jump_share, filtered[k].jump_share);
     // This deterministic configuration measured, cat / driller: IoU 0.63 ->
-    // 0.75 / 0.47 -> 0.59, within 2 cm 0.35 -> 0.50 / 0.11 -> 0.16, and
-    // neighbours jumping 0.77 -> 0.32 / 0.81 -> 0.57. The floors ask for
+    // 0.75 / 0.47 -> 0.59, within 2 cm 0.35 -> 0.49 / 0.11 -> 0.16, and
+    // neighbours jumping 0.77 -> 0.34 / 0.81 -> 0.58. The floors ask for
     // clear gains, a third to a half of those measured: the consensus must
     // segment better, put a tenth more pixels within 2 cm and remove a
     // seventh of the jumps.

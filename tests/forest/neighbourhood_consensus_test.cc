@@ -131,12 +131,12 @@ TEST(NeighbourhoodConsensusTest, UnlikelyPixelsAndMissingModesDoNotVote) {
   NeighbourhoodConsensus consensus = Consensus(2);
   consensus.smooth_probability = false;
   ApplyNeighbourhoodConsensus(consensus, AllDepth(), 1, &prediction);
-  // Only the likely column votes, here and beside it; tree 1 keeps its NaN.
+  // Only the likely column votes; tree 1 keeps its NaN.
   EXPECT_EQ(At(prediction, 0, 11, 8), cv::Vec3f(50, 0, 0));
   EXPECT_TRUE(std::isnan(At(prediction, 1, 11, 8)[0]));
   EXPECT_EQ(At(prediction, 2, 11, 8), cv::Vec3f(50, 0, 0));
-  EXPECT_EQ(At(prediction, 0, 13, 8), cv::Vec3f(50, 0, 0));
-  // Where no likely pixel is near, nobody votes: the pixel keeps its own.
+  // The unlikely pixels keep their own, beside the column and far from it.
+  EXPECT_EQ(At(prediction, 0, 12, 8), cv::Vec3f(0, 0, 0));
   EXPECT_EQ(At(prediction, 0, 20, 8), cv::Vec3f(0, 0, 0));
   // The probabilities stay as they were.
   EXPECT_EQ(object.probability.at<float>(8, 13), 0.05f);

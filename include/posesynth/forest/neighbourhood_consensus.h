@@ -16,21 +16,25 @@ namespace posesynth {
 // the surface and the objects cover regions, not single pixels, so every
 // pixel p with depth takes the consensus of the pixels with depth in the
 // (2 r + 1)^2 window W(p) around it:
-//  - coordinates: with S the coordinates of all trees at the pixels q of
-//    W(p) that are likely the object (p(c | q) >= min_probability),
+//  - probabilities first (when smooth_probability): the combined p(c | p)
+//    and each tree's p_t(c | p) become their mean over the pixels with depth
+//    of W(p);
+//  - then coordinates, where p is likely the object (p(c | p) >=
+//    min_probability; the others keep theirs, lest pixels beside the object
+//    take its coordinates): with S the coordinates of all trees at the
+//    likely pixels q of W(p),
 //      m = the per-axis median of S,
 //      y = mean { s in S : |s - m| <= inlier_mm },
 //    which blends neighbouring leaves into gradients and outvotes lone
 //    outliers. A tree keeps NaN where its leaf holds no mode (it does not
-//    vote for the object there), and the pixel keeps its coordinates where S
-//    or the inliers are empty;
-//  - probabilities (when smooth_probability), after the coordinates: the
-//    combined p(c | p) and each tree's p_t(c | p) become their mean over the
-//    pixels with depth of W(p).
+//    vote for the object there), and the pixel keeps its coordinates where
+//    the inliers are empty.
+// The defaults are posesynth's choices, measured on held-out tables (README,
+// "The forest"); the radius is off by default.
 struct NeighbourhoodConsensus {
   int radius_px = 0;  // r; 0: off
-  float inlier_mm = 20.0f;
-  float min_probability = 0.1f;
+  float inlier_mm = 30.0f;
+  float min_probability = 0.3f;
   bool smooth_probability = true;
 
   bool enabled() const { return radius_px > 0; }
