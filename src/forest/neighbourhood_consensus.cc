@@ -60,7 +60,7 @@ void FilterCoordinates(const NeighbourhoodConsensus& consensus, int threads,
             }
           }
         }
-        if (samples.empty()) continue;
+        // S holds the pixel's own coordinates, so it is never empty.
         cv::Vec3f median;
         for (int a = 0; a < 3; ++a) {
           axis.clear();
