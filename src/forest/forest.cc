@@ -184,7 +184,6 @@ ForestPrediction Forest::Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
     }
   }
 
-  cv::Mat has_depth = cv::Mat::zeros(height, width, CV_8UC1);
   const int threads = num_threads > 0 ? num_threads : omp_get_max_threads();
 #pragma omp parallel num_threads(threads)
   {
@@ -194,7 +193,6 @@ ForestPrediction Forest::Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
     for (int y = 0; y < height; ++y) {
       for (int x = 0; x < width; ++x) {
         if (!image.HasDepth(x, y)) continue;
-        has_depth.ptr<uint8_t>(y)[x] = 1;
         const float depth = image.DepthMm(x, y);
         for (int t = 0; t < num_trees; ++t) {
           leaves[t] =
@@ -230,7 +228,7 @@ ForestPrediction Forest::Predict(const cv::Mat& bgr, const cv::Mat& depth_mm,
       }
     }
   }
-  ApplyNeighbourhoodConsensus(neighbourhood_consensus_, has_depth, threads,
+  ApplyNeighbourhoodConsensus(neighbourhood_consensus_, depth_mm, threads,
                               &prediction);
   return prediction;
 }

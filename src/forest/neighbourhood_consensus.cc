@@ -148,14 +148,14 @@ std::string NeighbourhoodConsensus::ToString() const {
 }
 
 void ApplyNeighbourhoodConsensus(const NeighbourhoodConsensus& consensus,
-                                 const cv::Mat& has_depth, int num_threads,
+                                 const cv::Mat& depth_mm, int num_threads,
                                  ForestPrediction* prediction) {
   consensus.Validate();
   if (!consensus.enabled()) return;
-  if (has_depth.type() != CV_8UC1) {
-    throw Error("neighbourhood consensus: has_depth must be CV_8UC1");
+  if (depth_mm.type() != CV_32FC1) {
+    throw Error("neighbourhood consensus: the depth image must be CV_32FC1");
   }
-  const cv::Size size = has_depth.size();
+  const cv::Size size = depth_mm.size();
   for (const ObjectPrediction& object : prediction->objects) {
     CheckImage(object.probability, CV_32FC1, size, "a probability image");
     for (const cv::Mat& p : object.tree_probability) {
@@ -168,8 +168,14 @@ void ApplyNeighbourhoodConsensus(const NeighbourhoodConsensus& consensus,
   const int threads = num_threads > 0 ? num_threads : omp_get_max_threads();
   cv::Mat depth_weight, depth_count;
   if (consensus.smooth_probability) {
-    const cv::Mat depth_mask = has_depth != 0;
-    depth_mask.convertTo(depth_weight, CV_32F, 1.0 / 255.0);
+    depth_weight.create(size, CV_32FC1);
+    for (int y = 0; y < size.height; ++y) {
+      const float* d = depth_mm.ptr<float>(y);
+      float* w = depth_weight.ptr<float>(y);
+      for (int x = 0; x < size.width; ++x) {
+        w[x] = std::isfinite(d[x]) && d[x] > 0.0f ? 1.0f : 0.0f;
+      }
+    }
     const int side = 2 * consensus.radius_px + 1;
     cv::boxFilter(depth_weight, depth_count, CV_32F, cv::Size(side, side),
                   cv::Point(-1, -1), false, cv::BORDER_CONSTANT);

@@ -49,7 +49,10 @@ ForestPrediction Prediction(int trees, Coordinates coordinates_mm) {
   return prediction;
 }
 
-cv::Mat AllDepth() { return cv::Mat(kHeight, kWidth, CV_8UC1, cv::Scalar(1)); }
+// A depth image with depth (800 mm) at every pixel.
+cv::Mat AllDepth() {
+  return cv::Mat(kHeight, kWidth, CV_32FC1, cv::Scalar(800.0f));
+}
 
 cv::Vec3f At(const ForestPrediction& p, int tree, int x, int y) {
   return p.objects[0].tree_coordinates_mm[tree].at<cv::Vec3f>(y, x);
@@ -152,10 +155,10 @@ TEST(NeighbourhoodConsensusTest, ProbabilityIsTheMeanOverPixelsWithDepth) {
   object.tree_probability[1].at<float>(8, 10) = 0.9f;
   // Column 12 has no depth (probability 0 there, as Forest::Predict
   // leaves it).
-  cv::Mat has_depth = AllDepth();
-  has_depth.col(12).setTo(0);
+  cv::Mat depth_mm = AllDepth();
+  depth_mm.col(12).setTo(0.0f);
   object.probability.col(12).setTo(0.0f);
-  ApplyNeighbourhoodConsensus(Consensus(1), has_depth, 1, &prediction);
+  ApplyNeighbourhoodConsensus(Consensus(1), depth_mm, 1, &prediction);
   // The 3x3 window of (10, 8) holds 9 pixels with depth, one at 0.9.
   EXPECT_FLOAT_EQ(object.probability.at<float>(8, 10), 0.1f);
   EXPECT_FLOAT_EQ(object.tree_probability[1].at<float>(8, 10), 0.1f);
@@ -182,7 +185,7 @@ TEST(NeighbourhoodConsensusTest, RefusesInvalidSettingsAndImages) {
   EXPECT_THROW(consensus.Validate(), Error);
   EXPECT_THROW(
       ApplyNeighbourhoodConsensus(
-          Consensus(2), cv::Mat(kHeight + 1, kWidth, CV_8UC1), 1, &prediction),
+          Consensus(2), cv::Mat(kHeight + 1, kWidth, CV_32FC1), 1, &prediction),
       Error);
   Forest forest;
   EXPECT_THROW(forest.set_neighbourhood_consensus(consensus), Error);
@@ -199,8 +202,7 @@ TEST(NeighbourhoodConsensusTest, ForestPredictAppliesIt) {
   Forest forest = Forest::Train(testing::MakeSyntheticTrainingSet(train, &rng),
                                 testing::SmallForestParameters(), 42, 2, false);
   ForestPrediction expected = forest.Predict(scene.bgr, scene.depth_mm);
-  const cv::Mat has_depth = scene.depth_mm > 0.0f;
-  ApplyNeighbourhoodConsensus(Consensus(2), has_depth, 1, &expected);
+  ApplyNeighbourhoodConsensus(Consensus(2), scene.depth_mm, 1, &expected);
   forest.set_neighbourhood_consensus(Consensus(2));
   const ForestPrediction filtered = forest.Predict(scene.bgr, scene.depth_mm);
   EXPECT_TRUE(testing::SamePrediction(expected, filtered));

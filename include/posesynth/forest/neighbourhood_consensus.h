@@ -45,12 +45,12 @@ struct NeighbourhoodConsensus {
 };
 
 // Filters every object of prediction by consensus (nothing when
-// !consensus.enabled()); has_depth (CV_8UC1, non-zero = depth) says which
-// pixels have depth. Rows in parallel (num_threads, 0 = OpenMP's default).
-// Throws posesynth::Error when consensus is invalid or the images' sizes or
-// types differ.
+// !consensus.enabled()); depth_mm (CV_32FC1, 0 or not finite = no depth) is
+// the depth image predicted, which says which pixels have depth. Rows in
+// parallel (num_threads, 0 = OpenMP's default). Throws posesynth::Error when
+// consensus is invalid or the images' sizes or types differ.
 void ApplyNeighbourhoodConsensus(const NeighbourhoodConsensus& consensus,
-                                 const cv::Mat& has_depth, int num_threads,
+                                 const cv::Mat& depth_mm, int num_threads,
                                  ForestPrediction* prediction);
 
 }  // namespace posesynth
