@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -80,9 +81,37 @@ inline void ParseAppFlags(int* argc, char*** argv) {
   *argv = new_argv;
 }
 
+// A comma-separated list of integer ids ("1,5,6"; empty items skipped), as
+// the --*obj_ids and --objects flags take them. Throws posesynth::Error
+// naming the flag and the item that is not an integer ("5x" included).
+inline std::vector<int> ParseIdList(const std::string& flag_name,
+                                    const std::string& text) {
+  std::vector<int> ids;
+  size_t begin = 0;
+  while (begin <= text.size()) {
+    size_t end = text.find(',', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(begin, end - begin);
+    begin = end + 1;
+    if (item.empty()) continue;
+    size_t parsed = 0;
+    int id = 0;
+    try {
+      id = std::stoi(item, &parsed);
+    } catch (const std::exception&) {
+      parsed = 0;
+    }
+    if (parsed != item.size()) {
+      throw Error("--" + flag_name + ": '" + item + "' is not an integer id");
+    }
+    ids.push_back(id);
+  }
+  return ids;
+}
+
 // The main() of every program: sets the usage line, parses the flags with
-// ParseAppFlags and returns run()'s exit code; a posesynth::Error becomes
-// "<program>: <message>" on stderr and exit code 1.
+// ParseAppFlags and returns run()'s exit code; a posesynth::Error or any
+// other exception becomes "<program>: <message>" on stderr and exit code 1.
 template <typename Run>
 int RunApp(const char* program, const char* usage, int argc, char** argv,
            Run run) {
@@ -92,6 +121,9 @@ int RunApp(const char* program, const char* usage, int argc, char** argv,
     return run();
   } catch (const Error& error) {
     std::fprintf(stderr, "%s: %s\n", program, error.what());
+    return 1;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s: unexpected error: %s\n", program, error.what());
     return 1;
   }
 }

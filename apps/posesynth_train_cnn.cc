@@ -3,24 +3,29 @@
 //
 //   posesynth_train_cnn --flagfile=configs/small.flags
 //       --cnn_train_dataset=out/lm_extra --cnn_train_split=occluded
-//       --cnn_train_obj_id=15 --cnn_val_dataset=out/lm_extra
-//       --cnn_val_split=occluded --cnn_val_obj_id=4
+//       --cnn_train_obj_ids=15 --cnn_val_dataset=out/lm_extra
+//       --cnn_val_split=occluded --cnn_val_obj_ids=4
 //       --cnn_forest=out/forest.bin --cnn_output_dir=out/cnn
 // (scripts/paper_experiment.sh runs it with the rest of the experiment).
 //
 // Writes <output_dir>/cnn_weights.pscnn (the best weights on validation),
-// checkpoint.pstrain (resumed when present), training_log.csv and .png.
+// cnn_initial_weights.pscnn (the same network before training: the chance
+// baseline), checkpoint.pstrain (resumed when present), training_log.csv
+// and .png. The inference that starts the chains and validates is the one
+// posesynth_estimate runs, from the same flags (estimate_flags.h).
 #include <gflags/gflags.h>
 #include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <deque>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <random>
+#include <set>
 
 #include "app_flags.h"
+#include "estimate_flags.h"
 #include "forest_flags.h"
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/cnn/torch_runtime.h"
@@ -36,12 +41,14 @@
 
 DEFINE_string(cnn_train_dataset, "", "BOP root of the training images");
 DEFINE_string(cnn_train_split, "train", "split of the training images");
-DEFINE_int32(cnn_train_obj_id, 15, "the one training object");
+DEFINE_string(cnn_train_obj_ids, "15",
+              "training objects (Sec. 4.2: one), comma-separated");
 DEFINE_int32(cnn_train_max_images, 0, "training images used (0: all)");
 DEFINE_string(cnn_val_dataset, "", "BOP root of the validation images");
 DEFINE_string(cnn_val_split, "train", "split of the validation images");
-DEFINE_int32(cnn_val_obj_id, 4, "the validation object");
-DEFINE_int32(cnn_val_max_images, 100, "validation images (Sec. 4.2: 100)");
+DEFINE_string(cnn_val_obj_ids, "4", "validation objects, comma-separated");
+DEFINE_int32(cnn_val_max_images, 100,
+             "validation images, drawn at random (Sec. 4.2: 100); 0: all");
 DEFINE_string(cnn_forest, "", "forest file that knows both objects");
 DEFINE_string(cnn_output_dir, "", "where weights, checkpoint and log go");
 DEFINE_int32(cnn_input_px, 100, "network input side (Sec. 3.3: 100)");
@@ -55,6 +62,14 @@ DEFINE_double(cnn_output_layer_scale, 1000.0,
               "initial last-layer weights multiplied by this (Sec. 4.2)");
 DEFINE_int32(cnn_steps, 100, "SGD steps");
 DEFINE_int32(cnn_validation_interval, 5, "validate after every n steps");
+DEFINE_int32(cnn_rate_cycle_steps, 5,
+             "steps per learning-rate cycle t (Sec. 4.2: 5, one validation)");
+DEFINE_string(cnn_step_rule, "sgd",
+              "sgd (Sec. 4.2) or layer_normalized (each layer moves by "
+              "rate x its norm; posesynth's)");
+DEFINE_double(cnn_depth_clip_diameters, 0.0,
+              "0: depth channels in mm (Sec. 3.3); > 0: in object diameters, "
+              "clipped to +-this (posesynth's)");
 DEFINE_double(cnn_gamma0, 10.0, "gamma_0 of the rate schedule (Sec. 4.2)");
 DEFINE_double(cnn_lambda, 0.5, "lambda of the rate schedule (Sec. 4.2)");
 DEFINE_double(cnn_learning_rate_scale, 1e-4,
@@ -66,54 +81,95 @@ DEFINE_double(cnn_sigma_translation_mm, 2.0, "proposal translation sigma");
 DEFINE_double(cnn_target_acceptance, 0.0,
               "in (0, 1): adapt the sigmas' scale during burn-in toward this "
               "acceptance; 0: fixed sigmas (the paper)");
-DEFINE_int32(cnn_num_hypotheses, 210, "RANSAC hypotheses of the inference");
-DEFINE_string(cnn_refinement, "inlier", "refinement scheme of the inference");
 DEFINE_int32(cnn_threads, 2, "torch threads");
 DEFINE_uint64(cnn_seed, 1, "seed of initial weights and training");
 
 namespace posesynth {
 namespace {
 
-struct StoredImage {
+// One object of a set (training or validation): its model, the eval mesh
+// that judges a pose of it, its id.
+struct KnownObject {
+  int obj_id = 0;
+  ObjectModel model;
+  std::unique_ptr<PoseErrors> errors;
+};
+
+std::map<int, KnownObject> LoadObjects(const BopDataset& dataset,
+                                       const std::vector<int>& obj_ids,
+                                       const std::string& flag_name) {
+  if (obj_ids.empty()) throw Error("--" + flag_name + " names no object");
+  std::map<int, KnownObject> objects;
+  for (int obj_id : obj_ids) {
+    KnownObject& object = objects[obj_id];
+    object.obj_id = obj_id;
+    object.model = dataset.LoadModel(obj_id);
+    object.errors = std::make_unique<PoseErrors>(dataset.LoadEvalModel(obj_id));
+  }
+  return objects;
+}
+
+// A frame and its forest prediction, shared by the instances in it.
+struct StoredFrame {
   Frame frame;
   ForestPrediction prediction;
+};
+
+// One labelled instance (x_i, H_i): the first instance of an object in a
+// frame.
+struct StoredInstance {
+  std::shared_ptr<const StoredFrame> frame;
+  const KnownObject* object = nullptr;
   Pose truth;
   Observation observation;
 };
 
-// Every instance of obj_id in the split, with its forest prediction.
-std::deque<StoredImage> LoadImages(const BopDataset& dataset,
-                                   const std::string& split, int obj_id,
-                                   int max_images, const ObjectModel& model,
-                                   const Forest& forest,
-                                   const std::string& label) {
+// The instances of the objects in the split, with their forest
+// predictions: in the first max_images images of the split, or with `draw`
+// in max_images images drawn from it at random (the paper's validation:
+// "100 randomly selected frames"). max_images 0: every image.
+std::vector<StoredInstance> LoadInstances(
+    const BopDataset& dataset, const std::string& split, int max_images,
+    Rng* draw, const std::map<int, KnownObject>& objects, const Forest& forest,
+    const std::string& label) {
   std::vector<std::pair<int, int>> ids;
   for (int scene : dataset.SceneIds(split))
     for (int image : dataset.ImageIds(split, scene))
       ids.push_back({scene, image});
+  if (draw) std::shuffle(ids.begin(), ids.end(), draw->engine());
   if (max_images > 0 && static_cast<int>(ids.size()) > max_images)
     ids.resize(max_images);
-  std::deque<StoredImage> images;
+  if (draw) std::sort(ids.begin(), ids.end());
+  std::vector<StoredInstance> instances;
   ProgressBar progress(static_cast<int64_t>(ids.size()), label, "img");
   for (const auto& [scene, image] : ids) {
     progress.Advance();
-    Frame frame = dataset.LoadFrame(split, scene, image);
-    for (const GroundTruthInstance& instance : frame.gt) {
-      if (instance.obj_id != obj_id) continue;
-      StoredImage& stored = images.emplace_back();
-      stored.frame = frame;
-      stored.prediction = forest.Predict(frame.rgb, frame.depth_mm);
-      stored.truth = instance.pose;
-      stored.observation = {&stored.frame.camera, &stored.frame.depth_mm,
-                            &stored.prediction.ForObject(obj_id), &model};
-      break;
+    auto stored = std::make_shared<StoredFrame>();
+    stored->frame = dataset.LoadFrame(split, scene, image);
+    bool predicted = false;
+    std::set<int> seen;
+    for (const GroundTruthInstance& gt : stored->frame.gt) {
+      const auto object = objects.find(gt.obj_id);
+      if (object == objects.end() || !seen.insert(gt.obj_id).second) continue;
+      if (!predicted) {
+        stored->prediction =
+            forest.Predict(stored->frame.rgb, stored->frame.depth_mm);
+        predicted = true;
+      }
+      StoredInstance& instance = instances.emplace_back();
+      instance.frame = stored;
+      instance.object = &object->second;
+      instance.truth = gt.pose;
+      instance.observation = {&stored->frame.camera, &stored->frame.depth_mm,
+                              &stored->prediction.ForObject(gt.obj_id),
+                              &object->second.model};
     }
   }
-  if (images.empty()) {
-    throw Error(dataset.root() + "/" + split + ": no image of object " +
-                std::to_string(obj_id));
+  if (instances.empty()) {
+    throw Error(dataset.root() + "/" + split +
+                ": no image shows any of the objects");
   }
-  return images;
+  return instances;
 }
 
 int Run() {
@@ -133,16 +189,21 @@ int Run() {
   const Forest forest = LoadForestWithFlags(FLAGS_cnn_forest);
   const BopDataset train_dataset(FLAGS_cnn_train_dataset);
   const BopDataset val_dataset(FLAGS_cnn_val_dataset);
-  const ObjectModel train_model =
-      train_dataset.LoadModel(FLAGS_cnn_train_obj_id);
-  const ObjectModel val_model = val_dataset.LoadModel(FLAGS_cnn_val_obj_id);
-  const PoseErrors val_errors(val_dataset.LoadEvalModel(FLAGS_cnn_val_obj_id));
-  const std::deque<StoredImage> train_images = LoadImages(
-      train_dataset, FLAGS_cnn_train_split, FLAGS_cnn_train_obj_id,
-      FLAGS_cnn_train_max_images, train_model, forest, "training images");
-  const std::deque<StoredImage> val_images = LoadImages(
-      val_dataset, FLAGS_cnn_val_split, FLAGS_cnn_val_obj_id,
-      FLAGS_cnn_val_max_images, val_model, forest, "validation images");
+  const std::map<int, KnownObject> train_objects = LoadObjects(
+      train_dataset, ParseIdList("cnn_train_obj_ids", FLAGS_cnn_train_obj_ids),
+      "cnn_train_obj_ids");
+  const std::map<int, KnownObject> val_objects = LoadObjects(
+      val_dataset, ParseIdList("cnn_val_obj_ids", FLAGS_cnn_val_obj_ids),
+      "cnn_val_obj_ids");
+  const std::vector<StoredInstance> train_images = LoadInstances(
+      train_dataset, FLAGS_cnn_train_split, FLAGS_cnn_train_max_images, nullptr,
+      train_objects, forest, "training images");
+  Rng validation_draw = Rng(FLAGS_cnn_seed).Fork(2);
+  const std::vector<StoredInstance> val_images =
+      LoadInstances(val_dataset, FLAGS_cnn_val_split, FLAGS_cnn_val_max_images,
+                    &validation_draw, val_objects, forest, "validation images");
+  std::cout << train_images.size() << " training instances, "
+            << val_images.size() << " validation instances" << std::endl;
 
   CnnArchitecture architecture;
   architecture.input_size_px = FLAGS_cnn_input_px;
@@ -156,20 +217,21 @@ int Run() {
   auto network = std::make_shared<EnergyNetwork>(architecture, init_rng);
   network->ScaleOutputLayer(FLAGS_cnn_output_layer_scale);
   network->SetHeader(gflags::CommandlineFlagsIntoString(), FLAGS_cnn_seed);
+  CnnInputEncoding encoding;
+  encoding.depth_clip_diameters = FLAGS_cnn_depth_clip_diameters;
+  network->SetInputEncoding(encoding);
   std::cout << "network: " << architecture.ToString() << ", "
-            << network->num_parameters() << " parameters" << std::endl;
+            << network->num_parameters() << " parameters, "
+            << encoding.ToString() << std::endl;
+  // The chance baseline: the same network before any step.
+  network->Save(out + "cnn_initial_weights.pscnn");
 
-  CnnEnergy energy(network, CnnEnergyConfig());
-  PoseEstimatorConfig estimator_config;
-  estimator_config.hypotheses.num_hypotheses = FLAGS_cnn_num_hypotheses;
-  estimator_config.hypotheses.max_attempts =
-      std::max<int64_t>(estimator_config.hypotheses.max_attempts,
-                        100LL * FLAGS_cnn_num_hypotheses);
-  estimator_config.refinement_scheme = FLAGS_cnn_refinement;
-  PoseEstimator estimator(estimator_config, energy);
+  // The inference of posesynth_estimate --energy=cnn, from the same flags.
+  CnnEnergy energy(network, EnergyConfigFromFlags().cnn);
+  PoseEstimator estimator(EstimatorConfigFromFlags(), energy);
 
   std::vector<TrainingExample> examples;
-  for (const StoredImage& image : train_images) {
+  for (const StoredInstance& image : train_images) {
     examples.push_back(
         {image.truth, [&energy, &image](const std::vector<Pose>& poses) {
            return energy.MakeInput(image.observation, poses);
@@ -197,12 +259,14 @@ int Run() {
       try {
         const Pose estimate =
             estimator.Estimate(val_images[i].observation, rng).estimate.pose;
-        correct += val_errors.IsCorrect(estimate, val_images[i].truth);
+        correct += val_images[i].object->errors->IsCorrect(estimate,
+                                                           val_images[i].truth);
       } catch (const Error&) {
         // no hypothesis: counted as wrong
       }
     }
-    return 100.0 * correct / val_images.size();
+    const int instances = static_cast<int>(val_images.size());
+    return Validation{100.0 * correct / instances, instances};
   };
 
   TrainerConfig config;
@@ -214,7 +278,8 @@ int Run() {
   config.schedule.gamma0 = FLAGS_cnn_gamma0;
   config.schedule.lambda = FLAGS_cnn_lambda;
   config.schedule.scale = FLAGS_cnn_learning_rate_scale;
-  config.schedule.steps_per_cycle = FLAGS_cnn_validation_interval;
+  config.schedule.steps_per_cycle = FLAGS_cnn_rate_cycle_steps;
+  config.step_rule = ParseStepRule(FLAGS_cnn_step_rule);
   config.num_steps = FLAGS_cnn_steps;
   config.validation_interval = FLAGS_cnn_validation_interval;
   config.checkpoint_path = out + "checkpoint.pstrain";
@@ -225,7 +290,24 @@ int Run() {
   // count the steps left.
   std::unique_ptr<ProgressBar> progress;
   const TrainingState state = trainer.Run(
-      FLAGS_cnn_seed, -1, [&](const TrainingLogRow&) { progress->Advance(); },
+      FLAGS_cnn_seed, -1,
+      [&](const TrainingLogRow& row) {
+        progress->Advance();
+        if (row.validation_accuracy < 0.0) return;
+        // One line per validation: the accuracy and the learning's vital
+        // signs (docs/cnn_energy.md), for a run followed from its log.
+        double saturated = 0.0;
+        for (double share : row.saturated_share) {
+          saturated = std::max(saturated, share);
+        }
+        std::printf(
+            "\nstep %d: validation %.1f %% of %d, E(H_gt) %.4g, mean E(H_k) "
+            "%.4g, acceptance %.2f, most saturated layer %.3f\n",
+            row.step + 1, row.validation_accuracy, row.validation_instances,
+            row.energy_ground_truth, row.mean_sample_energy,
+            row.acceptance_rate, saturated);
+        std::fflush(stdout);
+      },
       [&](int steps_done) {
         if (steps_done > 0) {
           std::cout << "resuming from " << config.checkpoint_path

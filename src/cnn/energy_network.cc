@@ -9,7 +9,7 @@
 namespace posesynth {
 namespace {
 
-constexpr int kNumLayers = 7;  // C1..C4, F1..F3
+constexpr int kNumLayers = EnergyNetwork::kNumLayers;
 constexpr int kNumConvLayers = 4;
 
 struct LayerShape {
@@ -56,18 +56,35 @@ struct EnergyNetwork::Impl {
     }
   }
 
-  // x: n x C x S x S (channels_last) -> n energies.
-  torch::Tensor Forward(const torch::Tensor& x) const {
+  // x: n x C x S x S (channels_last) -> n energies. With `hidden`, the
+  // six tanh outputs C1..C4, F1, F2 are appended to it.
+  torch::Tensor Forward(const torch::Tensor& x,
+                        std::vector<torch::Tensor>* hidden = nullptr) const {
     const auto& p = parameters;
-    torch::Tensor h = torch::tanh(torch::conv2d(x, p[0], p[1]));
-    h = torch::tanh(torch::conv2d(h, p[2], p[3]));
+    auto keep = [hidden](const torch::Tensor& h) {
+      if (hidden) hidden->push_back(h);
+      return h;
+    };
+    torch::Tensor h = keep(torch::tanh(torch::conv2d(x, p[0], p[1])));
+    h = keep(torch::tanh(torch::conv2d(h, p[2], p[3])));
     h = torch::max_pool2d(h, {2, 2}, {2, 2});
-    h = torch::tanh(torch::conv2d(h, p[4], p[5]));
-    h = torch::tanh(torch::conv2d(h, p[6], p[7]));
+    h = keep(torch::tanh(torch::conv2d(h, p[4], p[5])));
+    h = keep(torch::tanh(torch::conv2d(h, p[6], p[7])));
     h = torch::amax(h, {2, 3});  // max-pool over the remaining image
-    h = torch::tanh(torch::linear(h, p[8], p[9]));
-    h = torch::tanh(torch::linear(h, p[10], p[11]));
+    h = keep(torch::tanh(torch::linear(h, p[8], p[9])));
+    h = keep(torch::tanh(torch::linear(h, p[10], p[11])));
     return torch::linear(h, p[12], p[13]).squeeze(1);
+  }
+
+  // Sum of squares of a layer's weight and bias gradients (0 without one).
+  double GradientSquaredNorm(int layer) const {
+    double sum = 0.0;
+    for (int k = 2 * layer; k < 2 * layer + 2; ++k) {
+      if (parameters[k].grad().defined()) {
+        sum += parameters[k].grad().square().sum().item<double>();
+      }
+    }
+    return sum;
   }
 
   torch::Tensor InputTensor(const CnnInput& input) const {
@@ -144,6 +161,17 @@ void EnergyNetwork::SetHeader(const std::string& training_config,
   impl_->header.seed = seed;
 }
 
+void EnergyNetwork::SetInputEncoding(const CnnInputEncoding& encoding) {
+  encoding.Validate();
+  impl_->header.input_encoding = encoding;
+}
+
+const std::vector<std::string>& EnergyNetwork::LayerNames() {
+  static const std::vector<std::string> names = {"C1", "C2", "C3", "C4",
+                                                 "F1", "F2", "F3"};
+  return names;
+}
+
 std::vector<double> EnergyNetwork::Forward(const CnnInput& input) const {
   const torch::Tensor x = impl_->InputTensor(input);
   torch::NoGradGuard no_grad;
@@ -208,11 +236,65 @@ std::vector<float> EnergyNetwork::Gradient() const {
   return gradient;
 }
 
-void EnergyNetwork::SgdStep(double learning_rate) {
+std::vector<double> EnergyNetwork::GradientNorms() const {
+  std::vector<double> norms(kNumLayers);
+  for (int layer = 0; layer < kNumLayers; ++layer) {
+    norms[layer] = std::sqrt(impl_->GradientSquaredNorm(layer));
+  }
+  return norms;
+}
+
+std::vector<double> EnergyNetwork::SgdStep(double learning_rate) {
   torch::NoGradGuard no_grad;
   for (torch::Tensor& p : impl_->parameters) {
     if (p.grad().defined()) p.add_(p.grad(), -learning_rate);
   }
+  std::vector<double> steps = GradientNorms();
+  for (double& step : steps) step *= std::abs(learning_rate);
+  return steps;
+}
+
+std::vector<double> EnergyNetwork::LayerNormalizedStep(double rate) {
+  torch::NoGradGuard no_grad;
+  std::vector<double> steps(kNumLayers, 0.0);
+  for (int layer = 0; layer < kNumLayers; ++layer) {
+    const double gradient_norm = std::sqrt(impl_->GradientSquaredNorm(layer));
+    if (!(gradient_norm > 0.0) || !std::isfinite(gradient_norm)) continue;
+    torch::Tensor& weight = impl_->parameters[2 * layer];
+    torch::Tensor& bias = impl_->parameters[2 * layer + 1];
+    const double norm = std::sqrt(weight.square().sum().item<double>() +
+                                  bias.square().sum().item<double>());
+    const double factor = rate * norm / gradient_norm;
+    for (torch::Tensor* p : {&weight, &bias}) {
+      if (p->grad().defined()) p->add_(p->grad(), -factor);
+    }
+    steps[layer] = factor * gradient_norm;
+  }
+  return steps;
+}
+
+std::vector<double> EnergyNetwork::SaturatedShare(const CnnInput& input,
+                                                  double saturation) const {
+  const torch::Tensor x = impl_->InputTensor(input);
+  torch::NoGradGuard no_grad;
+  std::vector<double> saturated(kNumHiddenLayers, 0.0);
+  std::vector<double> units(kNumHiddenLayers, 0.0);
+  for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
+    const int64_t n = std::min<int64_t>(impl_->max_batch, input.batch - start);
+    std::vector<torch::Tensor> hidden;
+    impl_->Forward(
+        x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast),
+        &hidden);
+    for (int layer = 0; layer < kNumHiddenLayers; ++layer) {
+      saturated[layer] +=
+          (hidden[layer].abs() > saturation).sum().item<double>();
+      units[layer] += static_cast<double>(hidden[layer].numel());
+    }
+  }
+  for (int layer = 0; layer < kNumHiddenLayers; ++layer) {
+    if (units[layer] > 0.0) saturated[layer] /= units[layer];
+  }
+  return saturated;
 }
 
 std::vector<float> EnergyNetwork::Parameters() const {

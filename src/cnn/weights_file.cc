@@ -1,5 +1,6 @@
 #include "posesynth/cnn/weights_file.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -13,7 +14,8 @@ namespace {
 
 constexpr char kMagic[8] = {'P', 'S', 'C', 'N', 'N', 'W', 'T', 'S'};
 constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;
+constexpr uint32_t kFirstVersionWithEncoding = 2;
 constexpr uint32_t kMaxConfigBytes = 1u << 20;
 
 template <typename T>
@@ -32,9 +34,24 @@ T Get(std::istream& in, const std::string& name, const char* what) {
 
 }  // namespace
 
+void CnnInputEncoding::Validate() const {
+  if (!(depth_clip_diameters >= 0.0) || !std::isfinite(depth_clip_diameters)) {
+    throw Error("CnnInputEncoding: depth_clip_diameters " +
+                std::to_string(depth_clip_diameters) +
+                " must be 0 (millimetres) or a positive clip");
+  }
+}
+
+std::string CnnInputEncoding::ToString() const {
+  if (depth_in_millimetres()) return "depth channels in mm (the paper)";
+  return "depth channels in diameters, clipped to +-" +
+         std::to_string(depth_clip_diameters);
+}
+
 void WriteWeights(std::ostream& out, const WeightsBlock& block) {
   const CnnArchitecture& a = block.header.architecture;
   a.Validate();
+  block.header.input_encoding.Validate();
   if (static_cast<int64_t>(block.parameters.size()) != a.NumParameters()) {
     throw Error("WriteWeights: " + std::to_string(block.parameters.size()) +
                 " values for an architecture of " +
@@ -46,6 +63,7 @@ void WriteWeights(std::ostream& out, const WeightsBlock& block) {
                     a.conv3, a.conv4, a.fc1, a.fc2}) {
     Put(out, v);
   }
+  Put(out, block.header.input_encoding.depth_clip_diameters);
   Put(out, block.header.seed);
   Put(out, static_cast<uint32_t>(block.header.training_config.size()));
   out.write(block.header.training_config.data(),
@@ -63,9 +81,9 @@ WeightsBlock ReadWeights(std::istream& in, const std::string& name) {
     throw Error(name + ": not a posesynth CNN weights file (bad magic)");
   }
   const uint32_t version = Get<uint32_t>(in, name, "version");
-  if (version != kVersion) {
+  if (version < 1 || version > kVersion) {
     throw Error(name + ": weights format version " + std::to_string(version) +
-                ", this build reads version " + std::to_string(kVersion));
+                ", this build reads versions 1 to " + std::to_string(kVersion));
   }
   WeightsBlock block;
   CnnArchitecture& a = block.header.architecture;
@@ -77,6 +95,15 @@ WeightsBlock ReadWeights(std::istream& in, const std::string& name) {
     a.Validate();
   } catch (const Error& error) {
     throw Error(name + ": " + error.what());
+  }
+  if (version >= kFirstVersionWithEncoding) {
+    block.header.input_encoding.depth_clip_diameters =
+        Get<double>(in, name, "input encoding");
+    try {
+      block.header.input_encoding.Validate();
+    } catch (const Error& error) {
+      throw Error(name + ": " + error.what());
+    }
   }
   block.header.seed = Get<uint64_t>(in, name, "seed");
   const uint32_t config_bytes = Get<uint32_t>(in, name, "config length");

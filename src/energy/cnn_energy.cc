@@ -1,5 +1,6 @@
 #include "posesynth/energy/cnn_energy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -60,6 +61,14 @@ void CnnEnergy::FillInput(const Observation& observation, const Pose& pose,
   const ObjectPrediction& prediction = *observation.prediction;
   const double t_z = pose.translation_mm().z();
   const double diameter_mm = observation.model->info.diameter_mm;
+  const CnnInputEncoding& encoding = network_->header().input_encoding;
+  // A depth relative to t_z as the network takes it (CnnInputEncoding).
+  auto depth_channel = [&](double relative_mm) {
+    if (encoding.depth_in_millimetres()) return static_cast<float>(relative_mm);
+    const double clip = encoding.depth_clip_diameters;
+    return static_cast<float>(
+        std::clamp(relative_mm / diameter_mm, -clip, clip));
+  };
 
   const RenderWindow window = Window(observation, pose);
   RenderOutput render;
@@ -86,9 +95,9 @@ void CnnEnergy::FillInput(const Observation& observation, const Pose& pose,
                  q.y < camera.height();
       }
       const float d = inside ? depth.at<float>(q) : 0.0f;
-      observed_depth[i] = HasDepth(d) ? static_cast<float>(d - t_z) : 0.0f;
+      observed_depth[i] = HasDepth(d) ? depth_channel(d - t_z) : 0.0f;
       depth_mask[i] = HasDepth(d) ? 1.0f : -1.0f;
-      rendered_depth[i] = rendered ? static_cast<float>(z_h - t_z) : 0.0f;
+      rendered_depth[i] = rendered ? depth_channel(z_h - t_z) : 0.0f;
       rendered_mask[i] = rendered ? 1.0f : -1.0f;
       probability[i] =
           inside ? 2.0f * prediction.probability.at<float>(q) - 1.0f : -1.0f;

@@ -1,5 +1,6 @@
 #include "posesynth/train/maximum_likelihood_trainer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <numeric>
@@ -24,6 +25,13 @@ std::string EngineState(Rng& rng) {
 }
 
 }  // namespace
+
+StepRule ParseStepRule(const std::string& name) {
+  if (name == "sgd") return StepRule::kSgd;
+  if (name == "layer_normalized") return StepRule::kLayerNormalized;
+  throw Error("unknown step rule '" + name +
+              "' (known: sgd, layer_normalized)");
+}
 
 LikelihoodGradientBatch MakeLikelihoodGradientBatch(
     const Pose& ground_truth, const std::vector<Pose>& samples) {
@@ -74,17 +82,24 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
       start, rng);
   const LikelihoodGradientBatch batch =
       MakeLikelihoodGradientBatch(training.ground_truth, chain.samples);
-  network_.ZeroGradient();
-  const std::vector<double> energies = network_.AccumulateGradient(
-      training.make_input(batch.poses), batch.weights);
+  const CnnInput input = training.make_input(batch.poses);
   TrainingLogRow row;
   row.step = step;
+  row.saturated_share = network_.SaturatedShare(input);
+  network_.ZeroGradient();
+  const std::vector<double> energies =
+      network_.AccumulateGradient(input, batch.weights);
+  row.gradient_norm = network_.GradientNorms();
   row.learning_rate = config_.schedule.Rate(step);
-  network_.SgdStep(row.learning_rate);
+  row.step_norm = config_.step_rule == StepRule::kSgd
+                      ? network_.SgdStep(row.learning_rate)
+                      : network_.LayerNormalizedStep(row.learning_rate);
   row.energy_ground_truth = energies[0];
   row.mean_sample_energy =
       std::accumulate(chain.energies.begin(), chain.energies.end(), 0.0) /
       chain.energies.size();
+  row.min_sample_energy =
+      *std::min_element(chain.energies.begin(), chain.energies.end());
   row.acceptance_rate = chain.kept_acceptance_rate();
   return row;
 }
@@ -125,7 +140,9 @@ TrainingState MaximumLikelihoodTrainer::Run(
     ++state.step;
     state.parameters = network_.Parameters();
     if (state.step % config_.validation_interval == 0) {
-      row.validation_accuracy = validator_();
+      const Validation validation = validator_();
+      row.validation_accuracy = validation.accuracy_percent;
+      row.validation_instances = validation.instances;
       if (row.validation_accuracy > state.best_accuracy) {
         state.best_accuracy = row.validation_accuracy;
         state.best_step = state.step;

@@ -11,7 +11,8 @@ namespace {
 
 constexpr char kMagic[8] = {'P', 'S', 'T', 'R', 'A', 'I', 'N', 'C'};
 constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;
+constexpr uint32_t kMaxLayerValues = 64;
 constexpr uint32_t kMaxRows = 1u << 24;
 constexpr uint32_t kMaxRngStateBytes = 1u << 16;
 
@@ -27,6 +28,21 @@ T Get(std::istream& in, const std::string& path, const char* what) {
     throw Error(path + ": truncated checkpoint (reading " + what + ")");
   }
   return value;
+}
+
+void PutValues(std::ostream& out, const std::vector<double>& values) {
+  Put(out, static_cast<uint32_t>(values.size()));
+  for (double v : values) Put(out, v);
+}
+
+std::vector<double> GetValues(std::istream& in, const std::string& path) {
+  const uint32_t count = Get<uint32_t>(in, path, "log diagnostics");
+  if (count > kMaxLayerValues) {
+    throw Error(path + ": implausible count of per-layer log values");
+  }
+  std::vector<double> values(count);
+  for (double& v : values) v = Get<double>(in, path, "log diagnostics");
+  return values;
 }
 
 }  // namespace
@@ -46,11 +62,16 @@ void WriteCheckpoint(const std::string& path, const TrainingState& state) {
     Put(out, static_cast<uint32_t>(state.log.size()));
     for (const TrainingLogRow& row : state.log) {
       Put(out, static_cast<int32_t>(row.step));
-      for (double v : {row.energy_ground_truth, row.mean_sample_energy,
-                       row.acceptance_rate, row.learning_rate,
-                       row.validation_accuracy, row.seconds}) {
+      for (double v :
+           {row.energy_ground_truth, row.mean_sample_energy,
+            row.min_sample_energy, row.acceptance_rate, row.learning_rate,
+            row.validation_accuracy, row.seconds}) {
         Put(out, v);
       }
+      Put(out, static_cast<int32_t>(row.validation_instances));
+      PutValues(out, row.saturated_share);
+      PutValues(out, row.gradient_norm);
+      PutValues(out, row.step_norm);
     }
     WriteWeights(out, {state.header, state.parameters});
     WriteWeights(out, {state.header, state.best_parameters});
@@ -72,9 +93,9 @@ TrainingState ReadCheckpoint(const std::string& path) {
     throw Error(path + ": not a posesynth training checkpoint (bad magic)");
   }
   const uint32_t version = Get<uint32_t>(in, path, "version");
-  if (version != kVersion) {
+  if (version < 1 || version > kVersion) {
     throw Error(path + ": checkpoint version " + std::to_string(version) +
-                ", this build reads version " + std::to_string(kVersion));
+                ", this build reads versions 1 to " + std::to_string(kVersion));
   }
   TrainingState state;
   state.step = Get<int32_t>(in, path, "step");
@@ -97,11 +118,24 @@ TrainingState ReadCheckpoint(const std::string& path) {
   state.log.resize(rows);
   for (TrainingLogRow& row : state.log) {
     row.step = Get<int32_t>(in, path, "log");
-    for (double* v : {&row.energy_ground_truth, &row.mean_sample_energy,
-                      &row.acceptance_rate, &row.learning_rate,
-                      &row.validation_accuracy, &row.seconds}) {
+    if (version == 1) {
+      for (double* v : {&row.energy_ground_truth, &row.mean_sample_energy,
+                        &row.acceptance_rate, &row.learning_rate,
+                        &row.validation_accuracy, &row.seconds}) {
+        *v = Get<double>(in, path, "log");
+      }
+      continue;
+    }
+    for (double* v :
+         {&row.energy_ground_truth, &row.mean_sample_energy,
+          &row.min_sample_energy, &row.acceptance_rate, &row.learning_rate,
+          &row.validation_accuracy, &row.seconds}) {
       *v = Get<double>(in, path, "log");
     }
+    row.validation_instances = Get<int32_t>(in, path, "log");
+    row.saturated_share = GetValues(in, path);
+    row.gradient_norm = GetValues(in, path);
+    row.step_norm = GetValues(in, path);
   }
   WeightsBlock current = ReadWeights(in, path);
   WeightsBlock best = ReadWeights(in, path);

@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "posesynth/cnn/energy_network.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -59,8 +60,26 @@ void DrawPanel(cv::Mat& image, int top, const std::string& title,
       cv::circle(image, to_pixel(p), 2, colors[s], cv::FILLED);
     }
     cv::putText(image, names[s],
-                {kWidth / 2 + 160 * static_cast<int>(s) - 100, top + 20},
+                {kWidth - kMargin - 100 * static_cast<int>(series.size() - s),
+                 top + 20},
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, colors[s]);
+  }
+}
+
+// One colour per layer C1..F3.
+const std::vector<cv::Scalar>& LayerColors() {
+  static const std::vector<cv::Scalar> colors = {
+      cv::Scalar(200, 0, 0),   cv::Scalar(0, 140, 0),   cv::Scalar(0, 0, 200),
+      cv::Scalar(160, 0, 160), cv::Scalar(0, 140, 160), cv::Scalar(30, 30, 30),
+      cv::Scalar(0, 110, 230)};
+  return colors;
+}
+
+void PutLayerValues(std::ostream& out, const std::vector<double>& values,
+                    size_t count) {
+  for (size_t i = 0; i < count; ++i) {
+    out << ',';
+    if (i < values.size()) out << values[i];
   }
 }
 
@@ -70,13 +89,28 @@ void WriteTrainingLogCsv(const std::string& path,
                          const std::vector<TrainingLogRow>& log) {
   std::ofstream out(path);
   if (!out) throw Error(path + ": cannot open for writing");
-  out << "step,energy_ground_truth,mean_sample_energy,acceptance_rate,"
-         "learning_rate,validation_accuracy_percent,seconds\n";
+  const std::vector<std::string>& layers = EnergyNetwork::LayerNames();
+  out << "step,energy_ground_truth,mean_sample_energy,min_sample_energy,"
+         "acceptance_rate,learning_rate,validation_accuracy_percent,"
+         "validation_instances";
+  for (int i = 0; i < EnergyNetwork::kNumHiddenLayers; ++i) {
+    out << ",saturated_" << layers[i];
+  }
+  for (const std::string& layer : layers) out << ",gradient_norm_" << layer;
+  for (const std::string& layer : layers) out << ",step_norm_" << layer;
+  out << ",seconds\n";
   for (const TrainingLogRow& row : log) {
     out << row.step << ',' << row.energy_ground_truth << ','
-        << row.mean_sample_energy << ',' << row.acceptance_rate << ','
-        << row.learning_rate << ',';
-    if (row.validation_accuracy >= 0.0) out << row.validation_accuracy;
+        << row.mean_sample_energy << ',' << row.min_sample_energy << ','
+        << row.acceptance_rate << ',' << row.learning_rate << ',';
+    if (row.validation_accuracy >= 0.0) {
+      out << row.validation_accuracy << ',' << row.validation_instances;
+    } else {
+      out << ',';
+    }
+    PutLayerValues(out, row.saturated_share, EnergyNetwork::kNumHiddenLayers);
+    PutLayerValues(out, row.gradient_norm, EnergyNetwork::kNumLayers);
+    PutLayerValues(out, row.step_norm, EnergyNetwork::kNumLayers);
     out << ',' << row.seconds << '\n';
   }
   if (!out) throw Error(path + ": write failed");
@@ -84,21 +118,45 @@ void WriteTrainingLogCsv(const std::string& path,
 
 void WriteTrainingLogPlot(const std::string& path,
                           const std::vector<TrainingLogRow>& log) {
-  cv::Mat image(2 * kPanelHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
-  std::vector<cv::Point2d> truth, samples, accuracy;
+  cv::Mat image(4 * kPanelHeight, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  const std::vector<std::string>& layers = EnergyNetwork::LayerNames();
+  std::vector<cv::Point2d> truth, samples, minimum, accuracy;
+  std::vector<std::vector<cv::Point2d>> saturated(
+      EnergyNetwork::kNumHiddenLayers),
+      gradient(EnergyNetwork::kNumLayers);
   for (const TrainingLogRow& row : log) {
-    truth.emplace_back(row.step + 1, row.energy_ground_truth);
-    samples.emplace_back(row.step + 1, row.mean_sample_energy);
+    const double x = row.step + 1;
+    truth.emplace_back(x, row.energy_ground_truth);
+    samples.emplace_back(x, row.mean_sample_energy);
+    minimum.emplace_back(x, row.min_sample_energy);
     if (row.validation_accuracy >= 0.0) {
-      accuracy.emplace_back(row.step + 1, row.validation_accuracy);
+      accuracy.emplace_back(x, row.validation_accuracy);
+    }
+    for (size_t i = 0; i < row.saturated_share.size() && i < saturated.size();
+         ++i) {
+      saturated[i].emplace_back(x, row.saturated_share[i]);
+    }
+    for (size_t i = 0; i < row.gradient_norm.size() && i < gradient.size();
+         ++i) {
+      if (row.gradient_norm[i] > 0.0) {
+        gradient[i].emplace_back(x, std::log10(row.gradient_norm[i]));
+      }
     }
   }
   const int num_steps = log.empty() ? 1 : log.back().step + 1;
-  DrawPanel(image, 0, "energy", {truth, samples},
-            {cv::Scalar(0, 128, 0), cv::Scalar(0, 0, 200)},
-            {"E(H_gt)", "mean E(samples)"}, num_steps);
+  DrawPanel(
+      image, 0, "energy", {truth, samples, minimum},
+      {cv::Scalar(0, 128, 0), cv::Scalar(0, 0, 200), cv::Scalar(200, 100, 0)},
+      {"E(H_gt)", "mean E(H_k)", "min E(H_k)"}, num_steps);
   DrawPanel(image, kPanelHeight, "validation: percent correct", {accuracy},
             {cv::Scalar(200, 0, 0)}, {"accuracy %"}, num_steps);
+  const std::vector<cv::Scalar>& colors = LayerColors();
+  DrawPanel(
+      image, 2 * kPanelHeight, "share of saturated tanh (|h| > 0.99)",
+      saturated, std::vector<cv::Scalar>(colors.begin(), colors.begin() + 6),
+      std::vector<std::string>(layers.begin(), layers.begin() + 6), num_steps);
+  DrawPanel(image, 3 * kPanelHeight, "log10 gradient norm per layer", gradient,
+            colors, layers, num_steps);
   if (!cv::imwrite(path, image)) throw Error(path + ": cannot write PNG");
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 
@@ -257,6 +258,86 @@ TEST_F(EnergyNetworkTest, GradientAccumulatesAndSgdStepDescends) {
   EXPECT_LT(network.Forward(first)[0], e_before);
 }
 
+TEST_F(EnergyNetworkTest, LayerNormalizedStepMovesEveryLayerByItsShare) {
+  Rng rng(16);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  network.ScaleOutputLayer(1000.0);
+  const CnnInput input = RandomInput(a, 2, rng);
+  network.AccumulateGradient(input, {1.0, -1.0});
+  const std::vector<float> gradient = network.Gradient();
+  const std::vector<double> gradient_norms = network.GradientNorms();
+  const std::vector<float> before = network.Parameters();
+  const double rate = 0.01;
+  const std::vector<double> steps = network.LayerNormalizedStep(rate);
+  const std::vector<float> after = network.Parameters();
+  ASSERT_EQ(steps.size(), 7u);
+  // Per layer (weight and bias, Parameters() order): the step is
+  // -rate |theta_l| / |g_l| g_l, whose norm is rate |theta_l|.
+  const int64_t sizes[7] = {(9 * 6 + 1) * 3, (9 * 3 + 1) * 4, (9 * 4 + 1) * 3,
+                            (9 * 3 + 1) * 5, (5 + 1) * 4,     (4 + 1) * 3,
+                            (3 + 1) * 1};
+  size_t offset = 0;
+  for (int layer = 0; layer < 7; ++layer) {
+    double norm = 0.0, gradient_norm = 0.0, moved = 0.0;
+    for (int64_t i = 0; i < sizes[layer]; ++i, ++offset) {
+      norm += double(before[offset]) * before[offset];
+      gradient_norm += double(gradient[offset]) * gradient[offset];
+    }
+    norm = std::sqrt(norm);
+    gradient_norm = std::sqrt(gradient_norm);
+    EXPECT_NEAR(gradient_norms[layer], gradient_norm, 1e-4 * gradient_norm);
+    const double factor = rate * norm / gradient_norm;
+    for (int64_t i = offset - sizes[layer]; i < static_cast<int64_t>(offset);
+         ++i) {
+      EXPECT_NEAR(after[i], before[i] - factor * gradient[i],
+                  1e-6 + 1e-5 * std::abs(before[i]));
+      moved += double(after[i] - before[i]) * (after[i] - before[i]);
+    }
+    EXPECT_NEAR(std::sqrt(moved), rate * norm, 1e-3 * rate * norm) << layer;
+    EXPECT_NEAR(steps[layer], rate * norm, 1e-4 * rate * norm) << layer;
+  }
+  EXPECT_EQ(offset, before.size());
+  // And the plain step reports rate |g_l|.
+  network.SetParameters(before);
+  const std::vector<double> sgd = network.SgdStep(1e-3);
+  for (int layer = 0; layer < 7; ++layer) {
+    EXPECT_NEAR(sgd[layer], 1e-3 * gradient_norms[layer],
+                1e-6 * gradient_norms[layer]);
+  }
+}
+
+TEST_F(EnergyNetworkTest, SaturatedShareCountsTanhUnitsNearOne) {
+  Rng rng(17);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  const CnnInput input = RandomInput(a, 3, rng);
+  // Zero weights and biases: every tanh is 0.
+  const std::vector<float> zero(network.num_parameters(), 0.0f);
+  network.SetParameters(zero);
+  std::vector<double> share = network.SaturatedShare(input);
+  ASSERT_EQ(share.size(), 6u);
+  for (double s : share) EXPECT_EQ(s, 0.0);
+  // Biases of 10 and zero weights: every tanh is tanh(10) > 0.99.
+  std::vector<float> biased = zero;
+  size_t offset = 0;
+  const int64_t weights[7] = {9 * 6 * 3, 9 * 3 * 4, 9 * 4 * 3, 9 * 3 * 5,
+                              5 * 4,     4 * 3,     3};
+  const int64_t outs[7] = {3, 4, 3, 5, 4, 3, 1};
+  for (int layer = 0; layer < 7; ++layer) {
+    offset += weights[layer];
+    for (int64_t i = 0; i < outs[layer]; ++i) biased[offset++] = 10.0f;
+  }
+  network.SetParameters(biased);
+  share = network.SaturatedShare(input);
+  for (double s : share) EXPECT_EQ(s, 1.0);
+  // Biases of 0.5: every tanh is 0.462, saturated only below that.
+  for (float& v : biased) v = v == 10.0f ? 0.5f : 0.0f;
+  network.SetParameters(biased);
+  for (double s : network.SaturatedShare(input)) EXPECT_EQ(s, 0.0);
+  for (double s : network.SaturatedShare(input, 0.4)) EXPECT_EQ(s, 1.0);
+}
+
 TEST_F(EnergyNetworkTest, ScaleOutputLayerScalesTheEnergy) {
   Rng rng(7);
   const CnnArchitecture a = TinyArchitecture();
@@ -275,12 +356,14 @@ TEST_F(EnergyNetworkTest, SaveLoadRoundTripGivesBitIdenticalOutputs) {
   const CnnArchitecture a = TinyArchitecture();
   EnergyNetwork network(a, rng);
   network.SetHeader("--gamma0=10 --lambda=0.5", 1234);
+  network.SetInputEncoding(CnnInputEncoding{1.5});
   const std::string path = TempPath("weights.pscnn");
   network.Save(path);
   const EnergyNetwork loaded = EnergyNetwork::Load(path);
   EXPECT_EQ(loaded.architecture(), a);
   EXPECT_EQ(loaded.header().training_config, "--gamma0=10 --lambda=0.5");
   EXPECT_EQ(loaded.header().seed, 1234u);
+  EXPECT_EQ(loaded.header().input_encoding.depth_clip_diameters, 1.5);
   EXPECT_EQ(loaded.Parameters(), network.Parameters());
   const CnnInput input = RandomInput(a, 4, rng);
   EXPECT_EQ(loaded.Forward(input), network.Forward(input));
@@ -309,6 +392,25 @@ void ExpectLoadFailsNamingFile(const std::string& path,
   }
 }
 
+TEST_F(EnergyNetworkTest, VersionOneFilesLoadWithMillimetreDepth) {
+  Rng rng(18);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  network.SetInputEncoding(CnnInputEncoding{1.0});
+  const std::string path = TempPath("v2.pscnn");
+  network.Save(path);
+  // Version 1: the same bytes without the encoding's double after the
+  // eight architecture fields (offset 12 + 32).
+  std::vector<char> bytes = ReadBytes(path);
+  bytes.erase(bytes.begin() + 44, bytes.begin() + 52);
+  bytes[8] = 1;
+  WriteBytes(path, bytes);
+  const EnergyNetwork loaded = EnergyNetwork::Load(path);
+  EXPECT_TRUE(loaded.header().input_encoding.depth_in_millimetres());
+  EXPECT_EQ(loaded.Parameters(), network.Parameters());
+  std::remove(path.c_str());
+}
+
 TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
   Rng rng(9);
   const CnnArchitecture a = TinyArchitecture();
@@ -334,6 +436,12 @@ TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
   wrong_width[12 + 4 * 2] = 0;  // conv1 = 0
   WriteBytes(bad, wrong_width);
   ExpectLoadFailsNamingFile(bad, "positive");
+
+  std::vector<char> negative_clip = bytes;
+  const double clip = -1.0;
+  std::memcpy(negative_clip.data() + 44, &clip, sizeof(clip));
+  WriteBytes(bad, negative_clip);
+  ExpectLoadFailsNamingFile(bad, "depth_clip_diameters");
 
   // Truncated inside the header, inside the parameters and before the end.
   for (size_t keep : {size_t{20}, bytes.size() / 2, bytes.size() - 2}) {

@@ -235,7 +235,9 @@ TEST_F(MaximumLikelihoodTrainerTest, TrainingStepsSeparateTruthFromSamples) {
       [&](int i, Rng& r) {
         return Perturbed(examples[i].ground_truth, 0.05, 2.0, r);
       },
-      [&]() { return Accuracy(network, examples); });
+      [&]() {
+        return Validation{Accuracy(network, examples), 4};
+      });
   const TrainingState state = trainer.Run(42);
   EXPECT_EQ(state.step, 12);
   ASSERT_EQ(state.log.size(), 12u);
@@ -275,7 +277,9 @@ TEST_F(MaximumLikelihoodTrainerTest, ResumedRunEqualsUninterruptedRun) {
           [&](int i, Rng& r) {
             return Perturbed(examples[i].ground_truth, 0.05, 2.0, r);
           },
-          [&]() { return Accuracy(network, examples); });
+          [&]() {
+            return Validation{Accuracy(network, examples), 4};
+          });
     };
     if (first_steps > 0) {
       const TrainingState partial = make_trainer().Run(42, first_steps);

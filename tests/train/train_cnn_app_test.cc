@@ -84,7 +84,7 @@ class TrainCnnAppTest : public ::testing::Test {
            " --cnn_val_split=test --cnn_forest=" + *dir_ +
            "/forest.bin --cnn_train_max_images=3 --cnn_val_max_images=2"
            " --cnn_validation_interval=2 --cnn_metropolis_steps=20"
-           " --cnn_burn_in=5 --cnn_num_hypotheses=20 --cnn_threads=1"
+           " --cnn_burn_in=5 --num_hypotheses=20 --cnn_threads=1"
            " --cnn_steps=" +
            std::to_string(steps) + " --cnn_output_dir=" + output_dir;
   }

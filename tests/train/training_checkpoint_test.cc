@@ -23,6 +23,7 @@ TrainingState ExampleState() {
   state.header.architecture.fc2 = 2;
   state.header.training_config = "--seed=5";
   state.header.seed = 5;
+  state.header.input_encoding.depth_clip_diameters = 1.0;
   const int64_t n = state.header.architecture.NumParameters();
   for (int64_t i = 0; i < n; ++i) {
     state.parameters.push_back(0.001f * i);
@@ -32,9 +33,28 @@ TrainingState ExampleState() {
   state.best_accuracy = 37.5;
   state.best_step = 2;
   state.rng_state = "1 2 3 4";
-  state.log = {{0, 1.5, 2.5, 0.3, 0.1, -1.0, 4.0},
-               {1, 1.25, 2.75, 0.35, 0.1, 37.5, 9.0}};
+  for (int step = 0; step < 2; ++step) {
+    TrainingLogRow row;
+    row.step = step;
+    row.energy_ground_truth = 1.5 - 0.25 * step;
+    row.mean_sample_energy = 2.5 + 0.25 * step;
+    row.min_sample_energy = 0.75;
+    row.acceptance_rate = 0.3;
+    row.learning_rate = 0.1;
+    row.validation_accuracy = step == 1 ? 37.5 : -1.0;
+    row.validation_instances = step == 1 ? 64 : 0;
+    row.seconds = 4.0 + 5.0 * step;
+    row.saturated_share = {0.5, 0.25, 0, 0, 0, 0.125};
+    row.gradient_norm = {1, 2, 3, 4, 5, 6, 7.5};
+    row.step_norm = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
+    state.log.push_back(row);
+  }
   return state;
+}
+
+template <typename T>
+void Put(std::ostream& out, const T& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
 }
 
 std::string TempPath(const std::string& name) {
@@ -59,6 +79,49 @@ TEST(TrainingCheckpointTest, RoundTripKeepsEveryField) {
   EXPECT_EQ(read.log[1].mean_sample_energy, 2.75);
   EXPECT_EQ(read.log[1].validation_accuracy, 37.5);
   EXPECT_EQ(read.log[1].seconds, 9.0);
+  EXPECT_EQ(read.log[1].min_sample_energy, 0.75);
+  EXPECT_EQ(read.log[1].validation_instances, 64);
+  EXPECT_EQ(read.log[1].saturated_share, state.log[1].saturated_share);
+  EXPECT_EQ(read.log[1].gradient_norm, state.log[1].gradient_norm);
+  EXPECT_EQ(read.log[1].step_norm, state.log[1].step_norm);
+  EXPECT_EQ(read.header.input_encoding.depth_clip_diameters, 1.0);
+  std::remove(path.c_str());
+}
+
+TEST(TrainingCheckpointTest, ReadsVersionOneRowsWithoutDiagnostics) {
+  // A version-1 checkpoint: rows of int32 step + six doubles.
+  const TrainingState state = ExampleState();
+  const std::string path = TempPath("v1.ckpt");
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write("PSTRAINC", 8);
+    Put(out, uint32_t{1});
+    Put(out, int32_t{2});
+    Put(out, 37.5);
+    Put(out, int32_t{2});
+    Put(out, uint32_t{7});
+    out.write("1 2 3 4", 7);
+    Put(out, uint32_t{2});
+    for (const TrainingLogRow& row : state.log) {
+      Put(out, int32_t{row.step});
+      for (double v : {row.energy_ground_truth, row.mean_sample_energy,
+                       row.acceptance_rate, row.learning_rate,
+                       row.validation_accuracy, row.seconds}) {
+        Put(out, v);
+      }
+    }
+    WriteWeights(out, {state.header, state.parameters});
+    WriteWeights(out, {state.header, state.best_parameters});
+    out.write("PSEND", 5);
+  }
+  const TrainingState read = ReadCheckpoint(path);
+  ASSERT_EQ(read.log.size(), 2u);
+  EXPECT_EQ(read.log[1].energy_ground_truth, 1.25);
+  EXPECT_EQ(read.log[1].acceptance_rate, 0.3);
+  EXPECT_EQ(read.log[1].validation_accuracy, 37.5);
+  EXPECT_EQ(read.log[1].seconds, 9.0);
+  EXPECT_TRUE(read.log[1].gradient_norm.empty());
+  EXPECT_EQ(read.parameters, state.parameters);
   std::remove(path.c_str());
 }
 

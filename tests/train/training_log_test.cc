@@ -10,19 +10,43 @@
 namespace posesynth {
 namespace {
 
+TrainingLogRow Row(int step, double energy_ground_truth, double validation) {
+  TrainingLogRow row;
+  row.step = step;
+  row.energy_ground_truth = energy_ground_truth;
+  row.mean_sample_energy = 2.5;
+  row.min_sample_energy = 2.0;
+  row.acceptance_rate = 0.25;
+  row.learning_rate = 0.1;
+  row.validation_accuracy = validation;
+  row.validation_instances = validation >= 0.0 ? 50 : 0;
+  row.seconds = 3.0;
+  row.saturated_share = {0.5, 0, 0, 0, 0, 0.125};
+  row.gradient_norm = {1, 2, 3, 4, 5, 6, 7};
+  row.step_norm = {0.5, 0, 0, 0, 0, 0, 0.25};
+  return row;
+}
+
 TEST(TrainingLogTest, CsvHasOneRowPerStepAndEmptyUnvalidatedCells) {
   const std::string path =
       ::testing::TempDir() + "/log_" + std::to_string(getpid()) + ".csv";
-  WriteTrainingLogCsv(path, {{0, 1.5, 2.5, 0.25, 0.1, -1.0, 3.0},
-                             {1, 1.0, 3.0, 0.5, 0.1, 40.0, 4.0}});
+  WriteTrainingLogCsv(path, {Row(0, 1.5, -1.0), Row(1, 1.0, 40.0)});
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_EQ(text.str(),
-            "step,energy_ground_truth,mean_sample_energy,acceptance_rate,"
-            "learning_rate,validation_accuracy_percent,seconds\n"
-            "0,1.5,2.5,0.25,0.1,,3\n"
-            "1,1,3,0.5,0.1,40,4\n");
+            "step,energy_ground_truth,mean_sample_energy,min_sample_energy,"
+            "acceptance_rate,learning_rate,validation_accuracy_percent,"
+            "validation_instances,saturated_C1,saturated_C2,saturated_C3,"
+            "saturated_C4,saturated_F1,saturated_F2,gradient_norm_C1,"
+            "gradient_norm_C2,gradient_norm_C3,gradient_norm_C4,"
+            "gradient_norm_F1,gradient_norm_F2,gradient_norm_F3,step_norm_C1,"
+            "step_norm_C2,step_norm_C3,step_norm_C4,step_norm_F1,step_norm_F2,"
+            "step_norm_F3,seconds\n"
+            "0,1.5,2.5,2,0.25,0.1,,,0.5,0,0,0,0,0.125,1,2,3,4,5,6,7,0.5,0,0,0,"
+            "0,0,0.25,3\n"
+            "1,1,2.5,2,0.25,0.1,40,50,0.5,0,0,0,0,0.125,1,2,3,4,5,6,7,0.5,0,0,"
+            "0,0,0,0.25,3\n");
 }
 
 TEST(TrainingLogTest, PlotIsAReadablePng) {
@@ -30,16 +54,20 @@ TEST(TrainingLogTest, PlotIsAReadablePng) {
       ::testing::TempDir() + "/log_" + std::to_string(getpid()) + ".png";
   std::vector<TrainingLogRow> log;
   for (int step = 0; step < 10; ++step) {
-    log.push_back({step, 1.0 - 0.1 * step, 1.0, 0.3, 0.1,
-                   step % 5 == 4 ? 10.0 * step : -1.0, 1.0});
+    log.push_back(
+        Row(step, 1.0 - 0.1 * step, step % 5 == 4 ? 10.0 * step : -1.0));
   }
   WriteTrainingLogPlot(path, log);
   const cv::Mat image = cv::imread(path);
   ASSERT_FALSE(image.empty());
   EXPECT_EQ(image.cols, 900);
-  EXPECT_EQ(image.rows, 600);
-  // Something was drawn besides the white background.
-  EXPECT_LT(cv::mean(image)[0], 254.0);
+  EXPECT_EQ(image.rows, 1200);  // four panels
+  // Something was drawn besides the white background in every panel.
+  for (int panel = 0; panel < 4; ++panel) {
+    EXPECT_LT(cv::mean(image.rowRange(300 * panel, 300 * (panel + 1)))[0],
+              254.0)
+        << panel;
+  }
 }
 
 }  // namespace

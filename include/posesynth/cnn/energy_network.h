@@ -44,6 +44,13 @@ class EnergyNetwork {
   // to SetHeader (Save writes it).
   const WeightsHeader& header() const;
   void SetHeader(const std::string& training_config, uint64_t seed);
+  // The inputs these weights expect (recorded in the file by Save).
+  void SetInputEncoding(const CnnInputEncoding& encoding);
+
+  // The seven layers' names, C1 C2 C3 C4 F1 F2 F3, in Parameters() order.
+  static const std::vector<std::string>& LayerNames();
+  static constexpr int kNumLayers = 7;
+  static constexpr int kNumHiddenLayers = 6;  // the layers with a tanh
 
   // The energies of all inputs (one per batch entry). Throws
   // posesynth::Error when the input's channels or size differ from the
@@ -56,8 +63,26 @@ class EnergyNetwork {
                                          const std::vector<double>& weights);
   void ZeroGradient();
   std::vector<float> Gradient() const;  // Parameters() order
-  // theta <- theta - learning_rate * gradient buffer.
-  void SgdStep(double learning_rate);
+  // The L2 norm of the gradient buffer per layer (weight and bias), C1..F3.
+  std::vector<double> GradientNorms() const;
+  // theta <- theta - learning_rate * gradient buffer (Sec. 4.2). Returns
+  // the norm of the step taken per layer, C1..F3.
+  std::vector<double> SgdStep(double learning_rate);
+  // posesynth's layer-normalised step (after You et al. 2017, LARS): each
+  // layer l (weight and bias together) moves by the same share of its norm,
+  //   theta_l <- theta_l - rate * (|theta_l| / |g_l|) * g_l,
+  // so |step_l| = rate |theta_l| whatever the energy's scale. With the
+  // paper's last layer x1000 the plain step's hidden-layer gradients are
+  // ~1000 times the output layer's, and one SGD step saturates the tanh
+  // units (docs/cnn_energy.md). A layer without gradient stays. Returns the
+  // norm of the step taken per layer.
+  std::vector<double> LayerNormalizedStep(double rate);
+
+  // For each hidden layer C1..C4, F1, F2: the share of its tanh outputs
+  // over the whole batch with |tanh| > saturation (0.99: the gradient
+  // through the unit is below 2% of its unsaturated value).
+  std::vector<double> SaturatedShare(const CnnInput& input,
+                                     double saturation = 0.99) const;
 
   std::vector<float> Parameters() const;
   // Throws posesynth::Error on a wrong count.

@@ -9,21 +9,46 @@
 
 namespace posesynth {
 
+// How CnnEnergy scales the two depth channels it feeds the network. The
+// paper (Krull et al. 2015, Sec. 3.3) gives them in millimetres, D - t_z.
+// posesynth's choice (configs/*.flags, docs/cnn_energy.md) divides them by
+// the object's diameter and clips them,
+//   c = clamp((D - t_z) / diameter_mm, -depth_clip_diameters,
+//             +depth_clip_diameters),
+// so that they enter C1 on the scale of the other four channels (+-1)
+// instead of +-1000 against first-layer weights of about +-0.14, which
+// saturates C1's tanh before any training.
+struct CnnInputEncoding {
+  double depth_clip_diameters = 0.0;  // 0: the paper's millimetres
+
+  bool depth_in_millimetres() const { return depth_clip_diameters == 0.0; }
+  // Throws posesynth::Error on a negative or non-finite clip.
+  void Validate() const;
+  std::string ToString() const;
+  bool operator==(const CnnInputEncoding& other) const {
+    return depth_clip_diameters == other.depth_clip_diameters;
+  }
+};
+
 // What a weights file says about the weights it holds.
 struct WeightsHeader {
   CnnArchitecture architecture;
-  std::string training_config;  // free text, e.g. the trainer's flags
-  uint64_t seed = 0;            // the seed of the run that made them
+  CnnInputEncoding input_encoding;  // the inputs the weights were trained on
+  std::string training_config;      // free text, e.g. the trainer's flags
+  uint64_t seed = 0;                // the seed of the run that made them
 };
 
 // The energy network's weights on disk (little-endian binary):
-//   "PSCNNWTS" (8 bytes), uint32 version (1),
+//   "PSCNNWTS" (8 bytes), uint32 version (2),
 //   int32 x 8: input_channels input_size_px conv1 conv2 conv3 conv4 fc1 fc2,
+//   double depth_clip_diameters (the input encoding; absent in version 1,
+//   whose files load with the paper's millimetres),
 //   uint64 seed, uint32 n + n bytes of training_config,
 //   uint64 count (= architecture.NumParameters()), count float32 values in
 //   EnergyNetwork::Parameters() order, "PSEND" (5 bytes).
 // Reading refuses, with a posesynth::Error naming `name` and the problem,
-// a wrong magic or version, an invalid architecture, a count that does not
+// a wrong magic or version, an invalid architecture or input encoding, a
+// count that does not
 // match it, a truncated block and a missing end mark.
 struct WeightsBlock {
   WeightsHeader header;

@@ -27,6 +27,8 @@ struct CnnEnergyConfig {
 //   0 observed depth   D(q) - t_z in mm;   0 where q has no depth or lies
 //                      outside the image
 //   1 rendered depth   D_H(p) - t_z in mm; 0 where nothing is rendered
+//                      (both depths in clipped diameters instead where the
+//                      network's weights say so: CnnInputEncoding)
 //   2 rendered mask    +1 where the object is rendered, -1 elsewhere
 //   3 depth mask       +1 where D(q) > 0 (finite), -1 elsewhere and outside
 //   4 probability      2 p(c | q) - 1 (the combined probability; -1 outside)

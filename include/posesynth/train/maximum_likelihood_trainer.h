@@ -36,9 +36,25 @@ struct LikelihoodGradientBatch {
 LikelihoodGradientBatch MakeLikelihoodGradientBatch(
     const Pose& ground_truth, const std::vector<Pose>& samples);
 
+// How the SGD step follows the gradient g of the per-image loss.
+enum class StepRule {
+  kSgd,              // theta <- theta - rate g (Sec. 4.2, the paper)
+  kLayerNormalized,  // EnergyNetwork::LayerNormalizedStep (posesynth's)
+};
+// "sgd" / "layer_normalized"; throws posesynth::Error on another name.
+StepRule ParseStepRule(const std::string& name);
+
+// What a Validator measured: percent of correct poses over `instances`
+// validation frames.
+struct Validation {
+  double accuracy_percent = 0.0;
+  int instances = 0;
+};
+
 struct TrainerConfig {
   MetropolisConfig metropolis;
   LearningRateSchedule schedule;
+  StepRule step_rule = StepRule::kSgd;
   int num_steps = 100;
   // Validation after every validation_interval steps (Sec. 4.2: every 5th).
   int validation_interval = 5;
@@ -53,7 +69,8 @@ struct TrainerConfig {
 //   2. start a Metropolis chain at the inference result with the current
 //      weights (ChainInitializer), run 130 steps, keep the last 100;
 //   3. theta <- theta - rate_t (dE(H_gt) - mean_k dE(H_k))
-//      (MakeLikelihoodGradientBatch, LearningRateSchedule);
+//      (MakeLikelihoodGradientBatch, LearningRateSchedule; or the
+//      layer-normalised step of that gradient, StepRule);
 // and after every validation_interval steps the percent of correct poses on
 // the validation set (Validator); the weights with the highest percentage
 // are kept as the best. The network passed in is trained in place; the
@@ -63,9 +80,8 @@ class MaximumLikelihoodTrainer {
   // The chain's start for training image `example` (the inference with the
   // current weights, Sec. 3.4 "Initialization").
   using ChainInitializer = std::function<Pose(int example, Rng& rng)>;
-  // Percent of validation images estimated correctly with the current
-  // weights.
-  using Validator = std::function<double()>;
+  // The validation images estimated correctly with the current weights.
+  using Validator = std::function<Validation()>;
 
   // Throws posesynth::Error on an empty example set or a bad config.
   MaximumLikelihoodTrainer(const TrainerConfig& config, EnergyNetwork& network,

@@ -9,14 +9,24 @@ namespace posesynth {
 
 // One row of the training log: one SGD step of the maximum-likelihood
 // training (Krull et al. 2015, Sec. 3.4 and 4.2).
+// The per-layer columns are the diagnostics of docs/cnn_energy.md: a
+// saturated network has an energy flat in H and a vanishing gradient.
 struct TrainingLogRow {
   int step = 0;                       // 0-based index of the step
   double energy_ground_truth = 0.0;   // E(H_gt) before the step
   double mean_sample_energy = 0.0;    // (1/N) sum_k E(H_k), same weights
+  double min_sample_energy = 0.0;     // min_k E(H_k), same weights
   double acceptance_rate = 0.0;       // of the chain's steps after burn-in
   double learning_rate = 0.0;         // the step's scale * gamma_t
   double validation_accuracy = -1.0;  // percent correct; -1: not validated
+  int validation_instances = 0;       // frames the accuracy is over
   double seconds = 0.0;               // wall time of the step + validation
+  // Share of tanh outputs with |tanh| > 0.99 over the step's gradient batch
+  // (H_gt and the samples), per hidden layer C1..C4, F1, F2.
+  std::vector<double> saturated_share;
+  // |dL/dtheta_l| and |step_l| per layer C1..F3, before and in the step.
+  std::vector<double> gradient_norm;
+  std::vector<double> step_norm;
 };
 
 // Everything a stopped training run needs to continue exactly where it was.
@@ -31,11 +41,15 @@ struct TrainingState {
   std::vector<TrainingLogRow> log;
 };
 
-// Binary: "PSTRAINC", uint32 version (1), int32 step, double best_accuracy,
+// Binary: "PSTRAINC", uint32 version (2), int32 step, double best_accuracy,
 // int32 best_step, uint32 n + rng_state, uint32 rows + rows (int32 step,
-// six doubles), the current and the best weights as WriteWeights blocks,
-// "PSEND". Written to path + ".tmp" and renamed onto path (atomic on POSIX),
-// so a run killed while writing leaves the previous checkpoint intact.
+// seven doubles: E(H_gt), mean and min sample E, acceptance, rate,
+// validation accuracy, seconds; int32 validation instances; uint32 n + n
+// doubles for each of saturated_share, gradient_norm, step_norm), the
+// current and the best weights as WriteWeights blocks, "PSEND". Version 1
+// (rows of int32 step + six doubles, without the diagnostics) still reads.
+// Written to path + ".tmp" and renamed onto path (atomic on POSIX), so a run
+// killed while writing leaves the previous checkpoint intact.
 void WriteCheckpoint(const std::string& path, const TrainingState& state);
 // Throws posesynth::Error naming the file for a missing, foreign, truncated
 // or inconsistent checkpoint.

@@ -8,15 +8,19 @@
 namespace posesynth {
 
 // The training log as CSV, one row per SGD step:
-//   step,energy_ground_truth,mean_sample_energy,acceptance_rate,
-//   learning_rate,validation_accuracy_percent,seconds
-// (validation_accuracy_percent empty where the step was not validated).
+//   step,energy_ground_truth,mean_sample_energy,min_sample_energy,
+//   acceptance_rate,learning_rate,validation_accuracy_percent,
+//   validation_instances,saturated_C1..saturated_F2,
+//   gradient_norm_C1..gradient_norm_F3,step_norm_C1..step_norm_F3,seconds
+// (the validation columns empty where the step was not validated).
 // Throws posesynth::Error when the file cannot be written.
 void WriteTrainingLogCsv(const std::string& path,
                          const std::vector<TrainingLogRow>& log);
 
-// A PNG of the log (OpenCV drawing): top panel E(H_gt) and the mean sample
-// energy per step, bottom panel the validation accuracy in percent.
+// A PNG of the log (OpenCV drawing), four panels per step: E(H_gt) with
+// the mean and minimum sample energy; the validation accuracy in percent;
+// the share of saturated units per hidden layer; log10 of the gradient
+// norm per layer.
 void WriteTrainingLogPlot(const std::string& path,
                           const std::vector<TrainingLogRow>& log);
 
