@@ -74,6 +74,13 @@ DEFINE_double(cnn_gamma0, 10.0, "gamma_0 of the rate schedule (Sec. 4.2)");
 DEFINE_double(cnn_lambda, 0.5, "lambda of the rate schedule (Sec. 4.2)");
 DEFINE_double(cnn_learning_rate_scale, 1e-4,
               "step = scale * gamma_t * gradient (the paper: proportional)");
+DEFINE_int32(cnn_truth_spread_count, 1,
+             "poses that stand for the truth: H_gt and count - 1 draws "
+             "around it (1: the paper; posesynth's TruthSpread)");
+DEFINE_double(cnn_truth_spread_rotation_rad, 0.05,
+              "rotation sigma of the truth's spread");
+DEFINE_double(cnn_truth_spread_translation_mm, 5.0,
+              "translation sigma of the truth's spread");
 DEFINE_int32(cnn_metropolis_steps, 130, "Metropolis steps (Sec. 3.4)");
 DEFINE_int32(cnn_burn_in, 30, "discarded first steps (Sec. 3.4)");
 DEFINE_double(cnn_sigma_rotation_rad, 0.02, "proposal Euler-vector sigma");
@@ -280,6 +287,9 @@ int Run() {
   config.schedule.scale = FLAGS_cnn_learning_rate_scale;
   config.schedule.steps_per_cycle = FLAGS_cnn_rate_cycle_steps;
   config.step_rule = ParseStepRule(FLAGS_cnn_step_rule);
+  config.truth_spread.count = FLAGS_cnn_truth_spread_count;
+  config.truth_spread.sigmas = {FLAGS_cnn_truth_spread_rotation_rad,
+                                FLAGS_cnn_truth_spread_translation_mm};
   config.num_steps = FLAGS_cnn_steps;
   config.validation_interval = FLAGS_cnn_validation_interval;
   config.checkpoint_path = out + "checkpoint.pstrain";

@@ -4,7 +4,10 @@
 # a train set from the bundled LM-O models (data/lmo/models), trains a small
 # forest, estimates every pose with Brachmann et al. 2014's energy and inlier
 # refinement, evaluates, prints the per-object table and writes overlays
-# (ground truth green, estimate blue). Sizes: configs/demo.flags.
+# (ground truth green, estimate blue); then the same with the learned CNN
+# energy of Krull et al. 2015 (the trained weights in models/, see
+# models/README.md), on the same forest and hypotheses. Sizes:
+# configs/demo.flags.
 #
 #   bash scripts/demo.sh            # output in demo_out/
 #   DEMO_OUT=/tmp/demo bash scripts/demo.sh
@@ -21,23 +24,39 @@ export LP_NUM_THREADS=0
 # The forest trains on cluttered tables like the test's (other seed): on
 # 640x480 scenes it segments and regresses markedly better than when trained
 # on views of each object alone (README, "The forest").
-echo "== 1/5 generating the train split (60 cluttered tables, 8 views each)"
+echo "== 1/6 generating the train split (60 cluttered tables, 8 views each)"
 "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
   --synth_split_name=train --synth_num_scenes=60 --synth_images_per_scene=8 \
   --synth_seed=2 --synth_output_dir="${out}/data"
-echo "== 2/5 generating the occluded test split"
+echo "== 2/6 generating the occluded test split"
 "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
   --synth_output_dir="${out}/data"
-echo "== 3/5 training the forest"
+echo "== 3/6 training the forest"
 "${bin}/posesynth_train_forest" --flagfile="${flags}" \
   --forest_dataset="${out}/data" --forest_output="${out}/forest.bin"
-echo "== 4/5 estimating (energy brachmann, refinement inlier), per-object table"
+echo "== 4/6 estimating (energy brachmann, refinement inlier), per-object table"
 "${bin}/posesynth_estimate" --flagfile="${flags}" --dataset="${out}/data" \
   --split=test --forest="${out}/forest.bin" --threads="${threads}" \
   --output="${out}/results.csv" --overlays="${out}/overlays"
-echo "== 5/5 evaluating"
+echo "== 5/6 evaluating"
 # posesynth_estimate has printed percent correct per object and by occlusion
 # bin; posesynth_eval adds the BOP errors and writes the tables and plots.
 "${bin}/posesynth_eval" --dataset="${out}/data" --split=test \
-  --results="${out}/results.csv" --out="${out}/eval"
+  --results="${out}/results.csv" --out="${out}/eval" | tee "${out}/eval.txt"
+echo "== 6/6 the same with the learned energy (models/cnn_demo_lmo.pscnn)"
+"${bin}/posesynth_estimate" --flagfile="${flags}" --dataset="${out}/data" \
+  --split=test --forest="${out}/forest.bin" --threads="${threads}" \
+  --energy=cnn --cnn_weights=models/cnn_demo_lmo.pscnn \
+  --output="${out}/results_cnn.csv" > "${out}/estimate_cnn.txt"
+"${bin}/posesynth_eval" --dataset="${out}/data" --split=test \
+  --results="${out}/results_cnn.csv" --out="${out}/eval_cnn" \
+  > "${out}/eval_cnn.txt"
+echo "percent correct on the same instances, forest and hypotheses:"
+for energy in brachmann cnn; do
+  table="${out}/eval.txt"
+  [[ "${energy}" == cnn ]] && table="${out}/eval_cnn.txt"
+  awk -v energy="${energy}" '/^all instances/{
+    printf "  energy %-10s %5s of %5s instances correct, %6s %%\n", energy, $3, $4, $5}' \
+    "${table}"
+done
 echo "overlays: ${out}/overlays/ (e.g. ${out}/overlays/$(ls "${out}/overlays" | head -1))"

@@ -35,12 +35,19 @@ StepRule ParseStepRule(const std::string& name) {
 
 LikelihoodGradientBatch MakeLikelihoodGradientBatch(
     const Pose& ground_truth, const std::vector<Pose>& samples) {
-  if (samples.empty()) {
-    throw Error("MakeLikelihoodGradientBatch: no samples");
+  return MakeLikelihoodGradientBatch(std::vector<Pose>{ground_truth}, samples);
+}
+
+LikelihoodGradientBatch MakeLikelihoodGradientBatch(
+    const std::vector<Pose>& positives, const std::vector<Pose>& samples) {
+  if (samples.empty() || positives.empty()) {
+    throw Error("MakeLikelihoodGradientBatch: no samples or no positives");
   }
   LikelihoodGradientBatch batch;
-  batch.poses.push_back(ground_truth);
-  batch.weights.push_back(1.0);
+  for (const Pose& positive : positives) {
+    batch.poses.push_back(positive);
+    batch.weights.push_back(1.0 / static_cast<double>(positives.size()));
+  }
   const double share = 1.0 / static_cast<double>(samples.size());
   for (size_t k = 0; k < samples.size(); ++k) {
     if (k > 0 && SamePose(samples[k], samples[k - 1])) {
@@ -65,6 +72,9 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
       sampler_(config.metropolis) {
   config.schedule.Validate();
   if (examples_.empty()) throw Error("MaximumLikelihoodTrainer: no examples");
+  if (config.truth_spread.count < 1) {
+    throw Error("MaximumLikelihoodTrainer: truth_spread.count must be >= 1");
+  }
   if (config.num_steps < 0 || config.validation_interval <= 0) {
     throw Error(
         "MaximumLikelihoodTrainer: need num_steps >= 0 and "
@@ -80,8 +90,13 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
         return network_.Forward(training.make_input({pose}))[0];
       },
       start, rng);
+  std::vector<Pose> positives = {training.ground_truth};
+  const MetropolisProposal spread(config_.truth_spread.sigmas);
+  for (int p = 1; p < config_.truth_spread.count; ++p) {
+    positives.push_back(spread.Propose(training.ground_truth, rng));
+  }
   const LikelihoodGradientBatch batch =
-      MakeLikelihoodGradientBatch(training.ground_truth, chain.samples);
+      MakeLikelihoodGradientBatch(positives, chain.samples);
   const CnnInput input = training.make_input(batch.poses);
   TrainingLogRow row;
   row.step = step;

@@ -59,10 +59,13 @@ void DrawPanel(cv::Mat& image, int top, const std::string& title,
     for (const cv::Point2d& p : series[s]) {
       cv::circle(image, to_pixel(p), 2, colors[s], cv::FILLED);
     }
-    cv::putText(image, names[s],
-                {kWidth - kMargin - 100 * static_cast<int>(series.size() - s),
-                 top + 20},
-                cv::FONT_HERSHEY_SIMPLEX, 0.45, colors[s]);
+    // Legends right-aligned, narrower when many, clear of the title.
+    const int spacing = series.size() > 3 ? 60 : 100;
+    cv::putText(
+        image, names[s],
+        {kWidth - kMargin - spacing * static_cast<int>(series.size() - s),
+         top + 20},
+        cv::FONT_HERSHEY_SIMPLEX, 0.45, colors[s]);
   }
 }
 

@@ -158,6 +158,51 @@ TEST_F(MaximumLikelihoodTrainerTest, BatchWeightsMergeRepeatedSamples) {
   EXPECT_THROW(MakeLikelihoodGradientBatch(truth, {}), Error);
 }
 
+TEST_F(MaximumLikelihoodTrainerTest, SpreadTruthSharesThePositiveWeight) {
+  const Pose truth;
+  const Pose p(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 1, 0));
+  const Pose a(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 0, 0));
+  const LikelihoodGradientBatch batch =
+      MakeLikelihoodGradientBatch(std::vector<Pose>{truth, p, p, p}, {a, a});
+  ASSERT_EQ(batch.poses.size(), 5u);
+  EXPECT_EQ(batch.weights, (std::vector<double>{0.25, 0.25, 0.25, 0.25, -1.0}));
+  EXPECT_THROW(MakeLikelihoodGradientBatch(std::vector<Pose>{}, {a}), Error);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, TruthSpreadDrawsItsPositivesFromTheRng) {
+  // With a spread, the step's gradient batch holds count positives: the
+  // trainer's log still reports E(H_gt) of the exact truth first, and a run
+  // differs from the paper's (count 1) only through the extra positives.
+  const std::vector<TrainingExample> examples = ToyExamples(2, 31);
+  auto run = [&](int count) {
+    Rng init(5);
+    EnergyNetwork network(TinyArchitecture(), init);
+    TrainerConfig config = ToyConfig("", 2);
+    config.truth_spread.count = count;
+    MaximumLikelihoodTrainer trainer(
+        config, network, examples,
+        [&](int i, Rng&) { return examples[i].ground_truth; },
+        [&]() {
+          return Validation{Accuracy(network, examples), 2};
+        });
+    const TrainingState state = trainer.Run(3);
+    return std::make_pair(state.log[0].energy_ground_truth, state.parameters);
+  };
+  const auto paper = run(1);
+  const auto spread = run(8);
+  EXPECT_EQ(paper.first, spread.first);  // the same first chain and truth
+  EXPECT_NE(paper.second, spread.second);
+  Rng init(5);
+  EnergyNetwork network(TinyArchitecture(), init);
+  TrainerConfig bad = ToyConfig("", 2);
+  bad.truth_spread.count = 0;
+  EXPECT_THROW(MaximumLikelihoodTrainer(
+                   bad, network, examples,
+                   [&](int i, Rng&) { return examples[i].ground_truth; },
+                   [] { return Validation{}; }),
+               Error);
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, GradientEqualsFiniteDifferenceOfLoss) {
   // L(theta) = E(H_gt) - (1/N) sum_k E(H_k) over a fixed sample set with
   // repeats (as a Metropolis chain has), by central differences.

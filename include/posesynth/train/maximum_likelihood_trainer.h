@@ -35,6 +35,23 @@ struct LikelihoodGradientBatch {
 };
 LikelihoodGradientBatch MakeLikelihoodGradientBatch(
     const Pose& ground_truth, const std::vector<Pose>& samples);
+// The same with the truth known up to a spread: poses[0..P-1] = the P
+// positives, weight +1/P each, then the samples as above, so that the
+// gradient is  (1/P) sum_p dE(H_p) - (1/N) sum_k dE(H_k).
+LikelihoodGradientBatch MakeLikelihoodGradientBatch(
+    const std::vector<Pose>& positives, const std::vector<Pose>& samples);
+
+// posesynth's addition: the likelihood of a truth known only up to a small
+// spread. `count` poses stand for H_gt: H_gt itself and count - 1 draws of
+// the Metropolis proposal with `sigmas` around it (rotation exp(e) R_gt,
+// translation t_gt + d). Maximum likelihood of the exact truth makes the
+// energy's basin as narrow as the network can (every sample near it is
+// pushed up), narrower than the error of the hypotheses that must fall into
+// it; the spread keeps it at least as wide as `sigmas`. count 1: the paper.
+struct TruthSpread {
+  int count = 1;
+  ProposalSigmas sigmas{0.05, 5.0};
+};
 
 // How the SGD step follows the gradient g of the per-image loss.
 enum class StepRule {
@@ -55,6 +72,7 @@ struct TrainerConfig {
   MetropolisConfig metropolis;
   LearningRateSchedule schedule;
   StepRule step_rule = StepRule::kSgd;
+  TruthSpread truth_spread;
   int num_steps = 100;
   // Validation after every validation_interval steps (Sec. 4.2: every 5th).
   int validation_interval = 5;
