@@ -66,23 +66,6 @@ std::vector<std::string> SplitList(const std::string& text) {
   return items;
 }
 
-std::vector<int> ParseIds(const std::string& text) {
-  std::vector<int> ids;
-  for (const std::string& item : SplitList(text)) {
-    size_t used = 0;
-    int id = 0;
-    try {
-      id = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || used == 0)
-      throw Error("--ablate_objects: '" + item + "' is not an object id");
-    ids.push_back(id);
-  }
-  return ids;
-}
-
 // One annotated instance of a selected object.
 struct Instance {
   int scene_id = 0;
@@ -102,7 +85,8 @@ int Run() {
   if (FLAGS_ablate_forest.empty()) throw Error("--ablate_forest is required");
   if (FLAGS_ablate_threads < 1) throw Error("--ablate_threads must be >= 1");
   const BopDataset dataset(FLAGS_ablate_dataset);
-  std::vector<int> obj_ids = ParseIds(FLAGS_ablate_objects);
+  std::vector<int> obj_ids =
+      ParseIdList("ablate_objects", FLAGS_ablate_objects);
   if (obj_ids.empty())
     for (const auto& [obj_id, info] : dataset.models_info())
       obj_ids.push_back(obj_id);

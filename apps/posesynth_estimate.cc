@@ -24,7 +24,6 @@
 #include <memory>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -87,27 +86,6 @@ struct Failure {
   std::string why;
 };
 
-std::vector<int> ParseIds(const std::string& text) {
-  std::vector<int> ids;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    if (item.empty()) continue;
-    size_t used = 0;
-    int id = 0;
-    try {
-      id = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size()) {
-      throw Error("--objects: '" + item + "' is not an object id");
-    }
-    ids.push_back(id);
-  }
-  return ids;
-}
-
 double Percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -135,7 +113,7 @@ int Run() {
 
   const BopDataset dataset(FLAGS_dataset);
   const Forest forest = LoadForestWithFlags(FLAGS_forest);
-  std::vector<int> obj_ids = ParseIds(FLAGS_objects);
+  std::vector<int> obj_ids = ParseIdList("objects", FLAGS_objects);
   if (obj_ids.empty()) {
     for (const ForestObject& object : forest.objects()) {
       obj_ids.push_back(object.obj_id);

@@ -40,29 +40,6 @@ DEFINE_double(correct_fraction_of_diameter, 0.1,
 
 namespace {
 
-std::vector<int> ParseIdList(const std::string& flag_name,
-                             const std::string& text) {
-  std::vector<int> ids;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    if (item.empty()) continue;
-    size_t parsed = 0;
-    int id = 0;
-    try {
-      id = std::stoi(item, &parsed);
-    } catch (const std::exception&) {
-      parsed = 0;
-    }
-    if (parsed != item.size()) {
-      throw posesynth::Error("--" + flag_name + ": '" + item +
-                             "' is not an integer id");
-    }
-    ids.push_back(id);
-  }
-  return ids;
-}
-
 int Run() {
   if (FLAGS_dataset.empty() || FLAGS_results.empty() || FLAGS_out.empty()) {
     throw posesynth::Error("--dataset, --results and --out are required");
@@ -72,8 +49,8 @@ int Run() {
   }
   posesynth::EvaluationOptions options;
   options.split = FLAGS_split;
-  options.obj_ids = ParseIdList("objects", FLAGS_objects);
-  options.scene_ids = ParseIdList("scene_ids", FLAGS_scene_ids);
+  options.obj_ids = posesynth::ParseIdList("objects", FLAGS_objects);
+  options.scene_ids = posesynth::ParseIdList("scene_ids", FLAGS_scene_ids);
   options.correct_fraction_of_diameter = FLAGS_correct_fraction_of_diameter;
   options.show_progress = true;
 

@@ -70,21 +70,6 @@ std::vector<std::string> SplitList(const std::string& text) {
   return items;
 }
 
-std::vector<int> ParseIds(const std::string& text) {
-  std::vector<int> ids;
-  for (const std::string& item : SplitList(text)) {
-    try {
-      size_t used = 0;
-      ids.push_back(std::stoi(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw posesynth::Error("--synth_obj_ids: '" + item +
-                             "' is not an integer");
-    }
-  }
-  return ids;
-}
-
 // The visible-fraction histogram in 10% bins, as a table and as CSV/JSON.
 void Report(const posesynth::GenerationSummary& summary,
             const std::string& output_dir, const std::string& split,
@@ -141,7 +126,7 @@ int Run() {
   }
   posesynth::GeneratorConfig config;
   config.models_root = FLAGS_synth_models_root;
-  config.obj_ids = ParseIds(FLAGS_synth_obj_ids);
+  config.obj_ids = posesynth::ParseIdList("synth_obj_ids", FLAGS_synth_obj_ids);
   config.distractor_roots = SplitList(FLAGS_synth_distractor_roots);
   config.num_primitives = FLAGS_synth_num_primitives;
   config.max_render_triangles = FLAGS_synth_max_render_triangles;

@@ -18,7 +18,6 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -80,23 +79,6 @@ DEFINE_int32(forest_visualize_images, 3, "evaluation images to visualise");
 
 namespace posesynth {
 namespace {
-
-std::vector<int> ParseIds(const std::string& text) {
-  std::vector<int> ids;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    if (item.empty()) continue;
-    try {
-      size_t used = 0;
-      ids.push_back(std::stoi(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw Error("--forest_obj_ids: '" + item + "' is not an object id");
-    }
-  }
-  return ids;
-}
 
 ForestParameters ParametersFromFlags() {
   ForestParameters p;
@@ -191,7 +173,7 @@ int Run() {
     const ForestParameters parameters = ParametersFromFlags();
     TrainingDataOptions options;
     options.split = FLAGS_forest_train_split;
-    options.obj_ids = ParseIds(FLAGS_forest_obj_ids);
+    options.obj_ids = ParseIdList("forest_obj_ids", FLAGS_forest_obj_ids);
     options.object_pixels_per_image = FLAGS_forest_object_pixels_per_image;
     options.background_pixels_per_image =
         FLAGS_forest_background_pixels_per_image;

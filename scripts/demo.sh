@@ -23,7 +23,7 @@ export LP_NUM_THREADS=0
 
 # The forest trains on cluttered tables like the test's (other seed): on
 # 640x480 scenes it segments and regresses markedly better than when trained
-# on views of each object alone (README, "The forest").
+# on views of each object alone (docs/forest.md).
 echo "== 1/6 generating the train split (60 cluttered tables, 8 views each)"
 "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
   --synth_split_name=train --synth_num_scenes=60 --synth_images_per_scene=8 \

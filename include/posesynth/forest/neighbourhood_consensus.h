@@ -29,8 +29,8 @@ namespace posesynth {
 //    outliers. A tree keeps NaN where its leaf holds no mode (it does not
 //    vote for the object there), and the pixel keeps its coordinates where
 //    the inliers are empty.
-// The defaults are posesynth's choices, measured on held-out tables (README,
-// "The forest"); the radius is off by default.
+// The defaults are posesynth's choices, measured on held-out tables
+// (docs/forest.md); the radius is off by default.
 struct NeighbourhoodConsensus {
   int radius_px = 0;  // r; 0: off
   float inlier_mm = 30.0f;
