@@ -134,5 +134,22 @@ TEST_F(EstimateAppTest, MissingForestIsNamedAndExitsWithOne) {
   EXPECT_NE(ReadText(log).find(missing), std::string::npos) << ReadText(log);
 }
 
+TEST_F(EstimateAppTest, AnObjectIdThatIsNotAnIntegerIsNamedAndExitsWithOne) {
+  // "5x" is refused like "x5" (one id parser for every program).
+  for (const std::string ids : {"1,5x", "x5"}) {
+    const std::string log = *dir_ + "/ids_log.txt";
+    EXPECT_EQ(RunApp(Flags() + " --objects=" + ids + " --output=" + *dir_ +
+                         "/unused.csv",
+                     log),
+              1)
+        << ids;
+    const std::string text = ReadText(log);
+    EXPECT_NE(text.find("--objects: '" + ids.substr(ids.find(',') + 1) +
+                        "' is not an integer id"),
+              std::string::npos)
+        << text;
+  }
+}
+
 }  // namespace
 }  // namespace posesynth
