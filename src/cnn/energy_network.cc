@@ -35,6 +35,34 @@ std::vector<LayerShape> LayerShapes(const CnnArchitecture& a) {
   return shapes;
 }
 
+// Saturated tanh outputs per hidden layer, summed over the chunks of a
+// batch (EnergyNetwork::SaturatedShare).
+class SaturationCount {
+ public:
+  void Add(const std::vector<torch::Tensor>& hidden, double saturation) {
+    torch::NoGradGuard no_grad;
+    for (int layer = 0; layer < EnergyNetwork::kNumHiddenLayers; ++layer) {
+      saturated_[layer] +=
+          (hidden[layer].abs() > saturation).sum().item<double>();
+      units_[layer] += static_cast<double>(hidden[layer].numel());
+    }
+  }
+  std::vector<double> Shares() const {
+    std::vector<double> shares(EnergyNetwork::kNumHiddenLayers, 0.0);
+    for (int layer = 0; layer < EnergyNetwork::kNumHiddenLayers; ++layer) {
+      if (units_[layer] > 0.0)
+        shares[layer] = saturated_[layer] / units_[layer];
+    }
+    return shares;
+  }
+
+ private:
+  std::vector<double> saturated_ =
+      std::vector<double>(EnergyNetwork::kNumHiddenLayers, 0.0);
+  std::vector<double> units_ =
+      std::vector<double>(EnergyNetwork::kNumHiddenLayers, 0.0);
+};
+
 }  // namespace
 
 struct EnergyNetwork::Impl {
@@ -189,7 +217,8 @@ std::vector<double> EnergyNetwork::Forward(const CnnInput& input) const {
 }
 
 std::vector<double> EnergyNetwork::AccumulateGradient(
-    const CnnInput& input, const std::vector<double>& weights) {
+    const CnnInput& input, const std::vector<double>& weights,
+    std::vector<double>* saturated_share) {
   if (static_cast<int>(weights.size()) != input.batch) {
     throw Error(
         "EnergyNetwork::AccumulateGradient: " + std::to_string(weights.size()) +
@@ -198,11 +227,15 @@ std::vector<double> EnergyNetwork::AccumulateGradient(
   const torch::Tensor x = impl_->InputTensor(input);
   std::vector<double> energies;
   energies.reserve(input.batch);
+  SaturationCount count;
   for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
     const int64_t n = std::min<int64_t>(impl_->max_batch, input.batch - start);
     const torch::Tensor chunk =
         x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast);
-    const torch::Tensor out = impl_->Forward(chunk);
+    std::vector<torch::Tensor> hidden;
+    const torch::Tensor out =
+        impl_->Forward(chunk, saturated_share ? &hidden : nullptr);
+    if (saturated_share) count.Add(hidden, kSaturation);
     const torch::Tensor w =
         torch::from_blob(const_cast<double*>(weights.data()) + start, {n},
                          torch::kFloat64)
@@ -212,6 +245,7 @@ std::vector<double> EnergyNetwork::AccumulateGradient(
     energies.insert(energies.end(), values.data_ptr<double>(),
                     values.data_ptr<double>() + n);
   }
+  if (saturated_share) *saturated_share = count.Shares();
   return energies;
 }
 
@@ -277,24 +311,16 @@ std::vector<double> EnergyNetwork::SaturatedShare(const CnnInput& input,
                                                   double saturation) const {
   const torch::Tensor x = impl_->InputTensor(input);
   torch::NoGradGuard no_grad;
-  std::vector<double> saturated(kNumHiddenLayers, 0.0);
-  std::vector<double> units(kNumHiddenLayers, 0.0);
+  SaturationCount count;
   for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
     const int64_t n = std::min<int64_t>(impl_->max_batch, input.batch - start);
     std::vector<torch::Tensor> hidden;
     impl_->Forward(
         x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast),
         &hidden);
-    for (int layer = 0; layer < kNumHiddenLayers; ++layer) {
-      saturated[layer] +=
-          (hidden[layer].abs() > saturation).sum().item<double>();
-      units[layer] += static_cast<double>(hidden[layer].numel());
-    }
+    count.Add(hidden, saturation);
   }
-  for (int layer = 0; layer < kNumHiddenLayers; ++layer) {
-    if (units[layer] > 0.0) saturated[layer] /= units[layer];
-  }
-  return saturated;
+  return count.Shares();
 }
 
 std::vector<float> EnergyNetwork::Parameters() const {

@@ -100,10 +100,9 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   const CnnInput input = training.make_input(batch.poses);
   TrainingLogRow row;
   row.step = step;
-  row.saturated_share = network_.SaturatedShare(input);
   network_.ZeroGradient();
   const std::vector<double> energies =
-      network_.AccumulateGradient(input, batch.weights);
+      network_.AccumulateGradient(input, batch.weights, &row.saturated_share);
   row.gradient_norm = network_.GradientNorms();
   row.learning_rate = config_.schedule.Rate(step);
   row.step_norm = config_.step_rule == StepRule::kSgd

@@ -338,6 +338,21 @@ TEST_F(EnergyNetworkTest, SaturatedShareCountsTanhUnitsNearOne) {
   for (double s : network.SaturatedShare(input, 0.4)) EXPECT_EQ(s, 1.0);
 }
 
+TEST_F(EnergyNetworkTest, GradientPassReportsTheSaturationOfItsForward) {
+  Rng rng(19);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= 8.0f;  // some units saturate, some not
+  network.SetParameters(p);
+  const CnnInput input = RandomInput(a, 3, rng);
+  std::vector<double> share;
+  network.AccumulateGradient(input, {1.0, -0.5, -0.5}, &share);
+  EXPECT_EQ(share, network.SaturatedShare(input));
+  EXPECT_TRUE(std::any_of(share.begin(), share.end(),
+                          [](double s) { return s > 0.0 && s < 1.0; }));
+}
+
 TEST_F(EnergyNetworkTest, ScaleOutputLayerScalesTheEnergy) {
   Rng rng(7);
   const CnnArchitecture a = TinyArchitecture();

@@ -58,9 +58,11 @@ class EnergyNetwork {
   std::vector<double> Forward(const CnnInput& input) const;
 
   // Adds d(sum_k weights[k] E_k)/d theta to the gradient buffer and returns
-  // the energies E_k.
-  std::vector<double> AccumulateGradient(const CnnInput& input,
-                                         const std::vector<double>& weights);
+  // the energies E_k. With `saturated_share`, also sets it to
+  // SaturatedShare(input, kSaturation) of the same forward pass.
+  std::vector<double> AccumulateGradient(
+      const CnnInput& input, const std::vector<double>& weights,
+      std::vector<double>* saturated_share = nullptr);
   void ZeroGradient();
   std::vector<float> Gradient() const;  // Parameters() order
   // The L2 norm of the gradient buffer per layer (weight and bias), C1..F3.
@@ -81,8 +83,9 @@ class EnergyNetwork {
   // For each hidden layer C1..C4, F1, F2: the share of its tanh outputs
   // over the whole batch with |tanh| > saturation (0.99: the gradient
   // through the unit is below 2% of its unsaturated value).
+  static constexpr double kSaturation = 0.99;
   std::vector<double> SaturatedShare(const CnnInput& input,
-                                     double saturation = 0.99) const;
+                                     double saturation = kSaturation) const;
 
   std::vector<float> Parameters() const;
   // Throws posesynth::Error on a wrong count.
