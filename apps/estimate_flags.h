@@ -6,6 +6,8 @@
 
 #include <gflags/gflags.h>
 
+#include <memory>
+
 #include "posesynth/energy/energy_factory.h"
 #include "posesynth/estimate/pose_estimator.h"
 
@@ -38,6 +40,10 @@ DEFINE_int32(energy_max_triangles, 10000,
              "meshes rendered inside energies are decimated to this");
 DEFINE_string(cnn_weights, "",
               "energy cnn: weights file written by posesynth_train_cnn");
+DEFINE_string(search_energy, "",
+              "energy of the search (hypotheses, refinement); --energy then "
+              "only chooses among the refined candidates (empty: --energy "
+              "searches too)");
 
 // The schemes' own settings (see configs/paper.flags, section estimate:
 // refinement schemes).
@@ -70,6 +76,12 @@ inline EnergyFactoryConfig EnergyConfigFromFlags() {
   config.cnn.weights_path = FLAGS_cnn_weights;
   config.cnn.max_triangles = FLAGS_energy_max_triangles;
   return config;
+}
+
+// The energy of --search_energy, or null when the flag is empty.
+inline std::unique_ptr<Energy> SearchEnergyFromFlags() {
+  if (FLAGS_search_energy.empty()) return nullptr;
+  return MakeEnergy(FLAGS_search_energy, EnergyConfigFromFlags());
 }
 
 inline PoseEstimatorConfig EstimatorConfigFromFlags() {

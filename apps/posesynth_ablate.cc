@@ -96,6 +96,7 @@ int Run() {
   for (const std::string& scheme : schemes)
     MakeRefinementScheme(scheme, refinement);  // throws on an unknown name
   MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
+  SearchEnergyFromFlags();
 
   std::printf("posesynth_ablate: seed %llu, energy %s\n%s\n",
               static_cast<unsigned long long>(FLAGS_ablate_seed),
@@ -151,7 +152,8 @@ int Run() {
           MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
       PoseEstimatorConfig config = EstimatorConfigFromFlags();
       config.refinement = refinement;
-      PoseEstimator estimator(config, *energy);
+      const std::unique_ptr<Energy> search_energy = SearchEnergyFromFlags();
+      PoseEstimator estimator(config, *energy, search_energy.get());
       std::vector<std::unique_ptr<RefinementScheme>> scheme_objects;
       for (const std::string& scheme : schemes)
         scheme_objects.push_back(MakeRefinementScheme(scheme, refinement));

@@ -126,6 +126,7 @@ int Run() {
   const PoseEstimatorConfig estimator_config = EstimatorConfigFromFlags();
   // Fail on bad settings before the long loop.
   MakeEnergy(FLAGS_energy, energy_config);
+  SearchEnergyFromFlags();
   MakeRefinementScheme(estimator_config.refinement_scheme,
                        estimator_config.refinement);
 
@@ -142,10 +143,14 @@ int Run() {
   const size_t begin = frames.size() * FLAGS_shard / FLAGS_num_shards;
   const size_t end = frames.size() * (FLAGS_shard + 1) / FLAGS_num_shards;
   std::cout << "posesynth_estimate: seed " << FLAGS_seed << ", energy "
-            << FLAGS_energy << ", refinement " << FLAGS_refinement
-            << ", frames " << begin << ".." << end << " of " << frames.size()
-            << " (shard " << FLAGS_shard << "/" << FLAGS_num_shards << "), "
-            << FLAGS_threads << " threads\n"
+            << FLAGS_energy
+            << (FLAGS_search_energy.empty()
+                    ? std::string()
+                    : " (searching with " + FLAGS_search_energy + ")")
+            << ", refinement " << FLAGS_refinement << ", frames " << begin
+            << ".." << end << " of " << frames.size() << " (shard "
+            << FLAGS_shard << "/" << FLAGS_num_shards << "), " << FLAGS_threads
+            << " threads\n"
             << "configuration:\n"
             << gflags::CommandlineFlagsIntoString() << std::flush;
 
@@ -157,7 +162,8 @@ int Run() {
   auto worker = [&]() {
     const std::unique_ptr<Energy> energy =
         MakeEnergy(FLAGS_energy, energy_config);
-    PoseEstimator estimator(estimator_config, *energy);
+    const std::unique_ptr<Energy> search_energy = SearchEnergyFromFlags();
+    PoseEstimator estimator(estimator_config, *energy, search_energy.get());
     std::unique_ptr<Renderer> overlay_renderer;
     std::map<int, int> overlay_meshes;
     for (size_t k = next++; k < end; k = next++) {
@@ -262,7 +268,8 @@ int Run() {
   std::ofstream timing(FLAGS_output + ".timing.csv");
   if (!timing) throw Error(FLAGS_output + ".timing.csv: cannot write");
   timing << "scene_id,im_id,obj_id,energy,forest_s,hypotheses_s,scoring_s,"
-            "refinement_s,hypothesis_attempts,energy_evaluations,renders\n";
+            "refinement_s,hypothesis_attempts,energy_evaluations,renders,"
+            "search_evaluations,search_renders\n";
   std::vector<double> forest_s, hypotheses_s, scoring_s, refinement_s, total_s,
       evaluations;
   for (const std::vector<InstanceResult>& frame_results : results) {
@@ -273,7 +280,8 @@ int Run() {
              << r.forest_s << ',' << r.stats.hypotheses_s << ','
              << r.stats.scoring_s << ',' << r.stats.refinement_s << ','
              << r.stats.hypothesis_attempts << ',' << r.stats.energy_evaluations
-             << ',' << r.stats.renders << '\n';
+             << ',' << r.stats.renders << ',' << r.stats.search_evaluations
+             << ',' << r.stats.search_renders << '\n';
       forest_s.push_back(r.forest_s);
       hypotheses_s.push_back(r.stats.hypotheses_s);
       scoring_s.push_back(r.stats.scoring_s);

@@ -235,7 +235,9 @@ int Run() {
 
   // The inference of posesynth_estimate --energy=cnn, from the same flags.
   CnnEnergy energy(network, EnergyConfigFromFlags().cnn);
-  PoseEstimator estimator(EstimatorConfigFromFlags(), energy);
+  const std::unique_ptr<Energy> search_energy = SearchEnergyFromFlags();
+  PoseEstimator estimator(EstimatorConfigFromFlags(), energy,
+                          search_energy.get());
 
   std::vector<TrainingExample> examples;
   for (const StoredInstance& image : train_images) {

@@ -99,18 +99,30 @@ ScoredPose InlierRefinement::RefineOne(const Observation& observation,
   return current;
 }
 
-ScoredPose InlierRefinement::Refine(const Observation& observation,
-                                    Energy& energy,
-                                    const std::vector<ScoredPose>& hypotheses,
-                                    Rng& /*rng*/) {
+std::vector<ScoredPose> InlierRefinement::Candidates(
+    const Observation& observation, Energy& energy,
+    const std::vector<ScoredPose>& hypotheses, Rng& /*rng*/) {
   if (hypotheses.empty()) {
     throw Error("InlierRefinement: no hypotheses to refine");
   }
-  ScoredPose best = hypotheses.front();
   const int count = std::min<int>(config_.inlier_num_refined,
                                   static_cast<int>(hypotheses.size()));
+  std::vector<ScoredPose> refined;
+  refined.reserve(count);
   for (int i = 0; i < count; ++i) {
-    const ScoredPose refined = RefineOne(observation, energy, hypotheses[i]);
+    refined.push_back(RefineOne(observation, energy, hypotheses[i]));
+  }
+  return refined;
+}
+
+ScoredPose InlierRefinement::Refine(const Observation& observation,
+                                    Energy& energy,
+                                    const std::vector<ScoredPose>& hypotheses,
+                                    Rng& rng) {
+  const std::vector<ScoredPose> candidates =
+      Candidates(observation, energy, hypotheses, rng);
+  ScoredPose best = hypotheses.front();
+  for (const ScoredPose& refined : candidates) {
     if (refined.energy < best.energy) best = refined;
   }
   return best;

@@ -14,11 +14,20 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+// Adds what `energy` cost since `before` to the counters of *stats.
+void AddCost(const Energy& energy, const EnergyCost& before,
+             int64_t* evaluations, int64_t* renders) {
+  *evaluations += energy.cost().evaluations - before.evaluations;
+  *renders += energy.cost().renders - before.renders;
+}
+
 }  // namespace
 
-PoseEstimator::PoseEstimator(const PoseEstimatorConfig& config, Energy& energy)
+PoseEstimator::PoseEstimator(const PoseEstimatorConfig& config, Energy& energy,
+                             Energy* search_energy)
     : config_(config),
       energy_(energy),
+      search_energy_(search_energy == &energy ? nullptr : search_energy),
       scheme_(
           MakeRefinementScheme(config.refinement_scheme, config.refinement)) {}
 
@@ -32,11 +41,12 @@ std::vector<ScoredPose> PoseEstimator::ScoredHypotheses(
   const double hypotheses_s = SecondsSince(start);
 
   start = std::chrono::steady_clock::now();
-  const EnergyCost before = energy_.cost();
+  Energy& search = search_energy();
+  const EnergyCost before = search.cost();
   const std::vector<double> energies =
       hypotheses.poses.empty()
           ? std::vector<double>()
-          : energy_.EvaluateBatch(observation, hypotheses.poses);
+          : search.EvaluateBatch(observation, hypotheses.poses);
   std::vector<ScoredPose> scored(hypotheses.poses.size());
   for (size_t i = 0; i < scored.size(); ++i) {
     scored[i] = ScoredPose{hypotheses.poses[i], energies[i]};
@@ -51,9 +61,12 @@ std::vector<ScoredPose> PoseEstimator::ScoredHypotheses(
     stats->scoring_s += SecondsSince(start);
     stats->hypothesis_attempts += hypotheses.attempts;
     stats->num_hypotheses += static_cast<int64_t>(hypotheses.poses.size());
-    stats->energy_evaluations +=
-        energy_.cost().evaluations - before.evaluations;
-    stats->renders += energy_.cost().renders - before.renders;
+    if (search_energy_) {
+      AddCost(search, before, &stats->search_evaluations,
+              &stats->search_renders);
+    } else {
+      AddCost(search, before, &stats->energy_evaluations, &stats->renders);
+    }
   }
   return scored;
 }
@@ -73,13 +86,30 @@ ScoredPose PoseEstimator::Refine(const Observation& observation,
   }
   const auto start = std::chrono::steady_clock::now();
   const EnergyCost before = energy_.cost();
-  const ScoredPose result =
-      scheme.Refine(observation, energy_, hypotheses, rng);
+  ScoredPose result;
+  if (!search_energy_) {
+    result = scheme.Refine(observation, energy_, hypotheses, rng);
+  } else {
+    const EnergyCost search_before = search_energy_->cost();
+    const std::vector<ScoredPose> candidates =
+        scheme.Candidates(observation, *search_energy_, hypotheses, rng);
+    if (stats) {
+      AddCost(*search_energy_, search_before, &stats->search_evaluations,
+              &stats->search_renders);
+    }
+    std::vector<Pose> poses;
+    for (const ScoredPose& candidate : candidates) {
+      poses.push_back(candidate.pose);
+    }
+    const std::vector<double> energies =
+        energy_.EvaluateBatch(observation, poses);
+    const size_t best =
+        std::min_element(energies.begin(), energies.end()) - energies.begin();
+    result = ScoredPose{poses[best], energies[best]};
+  }
   if (stats) {
     stats->refinement_s += SecondsSince(start);
-    stats->energy_evaluations +=
-        energy_.cost().evaluations - before.evaluations;
-    stats->renders += energy_.cost().renders - before.renders;
+    AddCost(energy_, before, &stats->energy_evaluations, &stats->renders);
   }
   return result;
 }

@@ -85,6 +85,59 @@ TEST(PoseEstimatorTest, StagesComposeAndRepeatWithTheSeed) {
   EXPECT_TRUE(a.estimate.pose.rotation() == b.estimate.pose.rotation());
 }
 
+// An energy that knows the truth: sign x ADD(H, H_gt) in mm.
+class AddToTruthEnergy : public Energy {
+ public:
+  AddToTruthEnergy(const SyntheticFrame& frame, double sign)
+      : errors_(frame.model), truth_(frame.truth), sign_(sign) {}
+  double Evaluate(const Observation& /*observation*/,
+                  const Pose& pose) override {
+    ++cost_.evaluations;
+    return sign_ * errors_.AddMm(pose, truth_);
+  }
+
+ private:
+  PoseErrors errors_;
+  Pose truth_;
+  double sign_;
+};
+
+TEST(PoseEstimatorTest, WithASearchEnergyTheEnergyChoosesAmongTheRefined) {
+  const SyntheticFrame frame = TinyScene();
+  const PoseErrors errors(frame.model);
+  BrachmannEnergy search((BrachmannEnergyConfig()));
+  PoseEstimator alone(SmallConfig("inlier"), search);
+  Rng rng_alone(17);
+  const Pose searched =
+      alone.Estimate(frame.observation(), rng_alone).estimate.pose;
+  const double searched_add_mm = errors.AddMm(searched, frame.truth);
+
+  // The same search (same seed), decided by the truth: an estimate at
+  // least as close as the search energy's own choice, which is among the
+  // candidates; decided by its opposite, one at least as far.
+  AddToTruthEnergy closest(frame, 1.0), farthest(frame, -1.0);
+  PoseEstimator by_truth(SmallConfig("inlier"), closest, &search);
+  Rng rng_truth(17);
+  search.ResetCost();
+  const EstimateResult best = by_truth.Estimate(frame.observation(), rng_truth);
+  EXPECT_LE(errors.AddMm(best.estimate.pose, frame.truth), searched_add_mm);
+  EXPECT_DOUBLE_EQ(best.estimate.energy,
+                   errors.AddMm(best.estimate.pose, frame.truth));
+  // The deciding energy scores only the 5 refined candidates.
+  EXPECT_EQ(best.stats.energy_evaluations, 5);
+  EXPECT_EQ(closest.cost().evaluations, 5);
+  EXPECT_EQ(best.stats.search_evaluations, search.cost().evaluations);
+  EXPECT_GT(best.stats.search_evaluations, 60);
+
+  PoseEstimator by_opposite(SmallConfig("inlier"), farthest, &search);
+  Rng rng_opposite(17);
+  const Pose worst =
+      by_opposite.Estimate(frame.observation(), rng_opposite).estimate.pose;
+  EXPECT_GE(errors.AddMm(worst, frame.truth), searched_add_mm);
+  EXPECT_GT(errors.AddMm(worst, frame.truth),
+            errors.AddMm(best.estimate.pose, frame.truth));
+}
+
 TEST(PoseEstimatorTest, NoUsablePredictionIsAnError) {
   SyntheticFrame frame = TinyScene();
   frame.prediction.probability.setTo(0.0f);

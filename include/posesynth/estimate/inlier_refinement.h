@@ -28,6 +28,11 @@ class InlierRefinement : public RefinementScheme {
   ScoredPose Refine(const Observation& observation, Energy& energy,
                     const std::vector<ScoredPose>& hypotheses,
                     Rng& rng) override;
+  // The best inlier_num_refined hypotheses, each refined as above.
+  std::vector<ScoredPose> Candidates(const Observation& observation,
+                                     Energy& energy,
+                                     const std::vector<ScoredPose>& hypotheses,
+                                     Rng& rng) override;
 
   // One hypothesis refined as above.
   ScoredPose RefineOne(const Observation& observation, Energy& energy,

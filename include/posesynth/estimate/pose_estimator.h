@@ -28,8 +28,11 @@ struct EstimateStats {
   double refinement_s = 0.0;        // the refinement scheme
   int64_t hypothesis_attempts = 0;  // triplets drawn
   int64_t num_hypotheses = 0;       // hypotheses kept
-  int64_t energy_evaluations = 0;   // poses scored, all stages
+  int64_t energy_evaluations = 0;   // poses scored by the energy, all stages
   int64_t renders = 0;              // render passes of the energy
+  // With a search energy (see PoseEstimator): its poses scored and renders.
+  int64_t search_evaluations = 0;
+  int64_t search_renders = 0;
 
   double total_s() const { return hypotheses_s + scoring_s + refinement_s; }
 };
@@ -53,26 +56,39 @@ struct EstimateResult {
 //   ScoredPose b = estimator.Refine(obs, scored, *other_scheme, rng);
 //   EstimateResult r = estimator.Estimate(obs, rng);               // both
 //
-// The energy is not owned: the caller keeps it alive. An estimator (like its
-// energy and scheme, which render) is used by one thread at a time: make one
-// per thread.
+// With a search energy (posesynth's cascade, not in the paper), the search
+// runs on it and the energy only decides: the search energy scores the
+// hypotheses and drives the refinement scheme, and the energy rescores the
+// scheme's candidates (RefinementScheme::Candidates: for "inlier", the
+// inlier_num_refined refined hypotheses) and keeps the lowest. With
+// Brachmann's energy searching and the CNN deciding, the CNN evaluates
+// inlier_num_refined poses per object instead of every hypothesis and every
+// refinement step.
+//
+// The energies are not owned: the caller keeps them alive. An estimator (like
+// its energies and scheme, which render) is used by one thread at a time:
+// make one per thread.
 class PoseEstimator {
  public:
   // Throws posesynth::Error for an unknown refinement scheme or a config
-  // that cannot work (see HypothesisConfig).
-  PoseEstimator(const PoseEstimatorConfig& config, Energy& energy);
+  // that cannot work (see HypothesisConfig). search_energy: null, or the
+  // energy of the search (see above).
+  PoseEstimator(const PoseEstimatorConfig& config, Energy& energy,
+                Energy* search_energy = nullptr);
   ~PoseEstimator();
 
-  // The hypotheses of the RANSAC stage scored by the energy (one batched
-  // call), sorted by increasing energy. Empty when the prediction gives no
-  // usable correspondences. Adds its time and costs to *stats if given.
+  // The hypotheses of the RANSAC stage scored by the search energy (the
+  // energy, if none; one batched call), sorted by increasing energy. Empty when
+  // the prediction gives no usable correspondences. Adds its time and costs to
+  // *stats if given.
   std::vector<ScoredPose> ScoredHypotheses(const Observation& observation,
                                            Rng& rng,
                                            EstimateStats* stats = nullptr);
 
   // Runs the config's scheme, or `scheme`, on hypotheses sorted as
-  // ScoredHypotheses returns them (non-empty). Adds its time and energy
-  // evaluations to *stats if given.
+  // ScoredHypotheses returns them (non-empty); with a search energy, returns
+  // the scheme's candidate of lowest energy, scored by the energy. Adds its
+  // time and energy evaluations to *stats if given.
   ScoredPose Refine(const Observation& observation,
                     const std::vector<ScoredPose>& hypotheses, Rng& rng,
                     EstimateStats* stats = nullptr);
@@ -87,11 +103,14 @@ class PoseEstimator {
 
   const PoseEstimatorConfig& config() const { return config_; }
   Energy& energy() { return energy_; }
+  // The search energy, or the energy when there is none.
+  Energy& search_energy() { return search_energy_ ? *search_energy_ : energy_; }
   RefinementScheme& scheme() { return *scheme_; }
 
  private:
   PoseEstimatorConfig config_;
   Energy& energy_;
+  Energy* search_energy_;
   std::unique_ptr<RefinementScheme> scheme_;
 };
 

@@ -28,6 +28,16 @@ class RefinementScheme {
   virtual ScoredPose Refine(const Observation& observation, Energy& energy,
                             const std::vector<ScoredPose>& hypotheses,
                             Rng& rng) = 0;
+
+  // The poses among which Refine chooses its result by `energy`, each with
+  // its energy: for "inlier", the refined hypotheses; for the others, Refine's
+  // result alone. A PoseEstimator with a separate decision energy rescores
+  // these and keeps the lowest.
+  virtual std::vector<ScoredPose> Candidates(
+      const Observation& observation, Energy& energy,
+      const std::vector<ScoredPose>& hypotheses, Rng& rng) {
+    return {Refine(observation, energy, hypotheses, rng)};
+  }
 };
 
 }  // namespace posesynth
