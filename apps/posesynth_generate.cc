@@ -52,6 +52,25 @@ DEFINE_double(synth_min_camera_distance_mm, 500.0, "test: nearest camera");
 DEFINE_double(synth_max_camera_distance_mm, 1500.0, "test: farthest camera");
 DEFINE_double(synth_min_elevation_deg, 15.0, "test: lowest camera elevation");
 DEFINE_double(synth_max_elevation_deg, 70.0, "test: highest camera elevation");
+DEFINE_bool(synth_elevation_follows_occlusion, true,
+            "test: the occlusion level lowers the highest elevation");
+DEFINE_string(synth_texture_paths, "",
+              "photographs (files or directories, comma-separated) on the "
+              "table, walls, backdrop and photo boxes; empty: procedural");
+DEFINE_double(synth_min_texture_mm, 200.0, "smallest side of a photo, mm");
+DEFINE_double(synth_max_texture_mm, 1200.0, "largest side of a photo, mm");
+DEFINE_double(synth_min_texture_albedo, 1.0,
+              "a photo surface reflects U(this, 1) of its photograph");
+DEFINE_int32(synth_walls_per_scene, 0, "test, with photos: walls per table");
+DEFINE_double(synth_min_wall_distance_mm, 1500.0,
+              "test: nearest wall to the table's centre");
+DEFINE_double(synth_max_wall_distance_mm, 3000.0,
+              "test: farthest wall to the table's centre");
+DEFINE_int32(synth_photo_boxes_per_scene, 0,
+             "test, with photos: photo-covered boxes (40-450 mm) per table");
+DEFINE_double(synth_noise_sigma, 3.0, "RGB sensor noise, 0..255 units");
+DEFINE_double(synth_min_saturation_scale, 1.0,
+              "colour saturation scaled by U(this, 1) per image");
 DEFINE_uint64(synth_seed, 1,
               "random seed; the output depends only on it and "
               "the flags");
@@ -146,6 +165,18 @@ int Run() {
   config.test.min_elevation_deg = FLAGS_synth_min_elevation_deg;
   config.test.max_elevation_deg = FLAGS_synth_max_elevation_deg;
   config.test.occlusion_level = FLAGS_synth_occlusion_level;
+  config.test.elevation_follows_occlusion =
+      FLAGS_synth_elevation_follows_occlusion;
+  config.texture_paths = SplitList(FLAGS_synth_texture_paths);
+  config.min_texture_mm = FLAGS_synth_min_texture_mm;
+  config.max_texture_mm = FLAGS_synth_max_texture_mm;
+  config.min_texture_albedo = FLAGS_synth_min_texture_albedo;
+  config.test.walls_per_scene = FLAGS_synth_walls_per_scene;
+  config.test.min_wall_distance_mm = FLAGS_synth_min_wall_distance_mm;
+  config.test.max_wall_distance_mm = FLAGS_synth_max_wall_distance_mm;
+  config.test.photo_boxes_per_scene = FLAGS_synth_photo_boxes_per_scene;
+  config.color.noise_sigma = FLAGS_synth_noise_sigma;
+  config.color.min_saturation_scale = FLAGS_synth_min_saturation_scale;
   config.num_threads = FLAGS_synth_num_threads;
   config.show_progress = true;
 

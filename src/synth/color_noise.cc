@@ -4,6 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <vector>
 
 #include "posesynth/core/error.h"
 
@@ -37,6 +38,15 @@ cv::Mat ApplyColorNoise(const cv::Mat& bgr, const ColorNoiseConfig& config,
   cv::Mat image;
   bgr.convertTo(image, CV_32FC3);
   cv::multiply(image, gain, image);
+  // Drawn only when asked, so that other configs keep their random stream.
+  if (config.min_saturation_scale < 1.0) {
+    const double saturation = rng.Uniform(config.min_saturation_scale, 1.0);
+    cv::Mat grey;
+    cv::transform(image, grey, cv::Matx13f(1.0f / 3, 1.0f / 3, 1.0f / 3));
+    cv::Mat grey3;
+    cv::merge(std::vector<cv::Mat>{grey, grey, grey}, grey3);
+    cv::addWeighted(image, saturation, grey3, 1.0 - saturation, 0.0, image);
+  }
   const double blur_sigma = rng.Uniform(0.0, config.max_blur_sigma_px);
   if (blur_sigma > 0.05) {
     cv::GaussianBlur(image, image, cv::Size(0, 0), blur_sigma);

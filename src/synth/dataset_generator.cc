@@ -28,6 +28,7 @@
 #include "posesynth/io/mesh.h"
 #include "posesynth/io/models_info.h"
 #include "posesynth/render/renderer.h"
+#include "posesynth/synth/photo_textures.h"
 #include "posesynth/synth/primitive_meshes.h"
 #include "posesynth/synth/resting_pose.h"
 
@@ -39,6 +40,7 @@ namespace fs = std::filesystem;
 constexpr uint64_t kSceneStride = 100000;     // rng streams per scene
 constexpr uint64_t kPoolStream = 1ULL << 62;  // primitives and textures
 constexpr uint16_t kBackgroundLabel = 65535;  // planes: never an instance
+// Walls take the labels below the table's; never an instance.
 constexpr float kPlaneSizeMm = 4000.0f;
 constexpr int kPlaneCells = 128;
 constexpr double kDegToRad = M_PI / 180.0;
@@ -59,7 +61,18 @@ struct MeshLibrary {
   std::vector<int> distractors;  // real distractor models and primitives
   std::vector<int> planes;
   ModelsInfo target_info;
+  // With GeneratorConfig::texture_paths: the photographs, a white plane and
+  // white boxes to be textured with them.
+  std::unique_ptr<PhotoTextures> textures;
+  int white_plane = -1;
+  std::vector<int> white_boxes;
 };
+
+// Every vertex white: the render's colour is then the shading alone.
+Mesh Whitened(Mesh mesh) {
+  for (Eigen::Vector3f& color : mesh.colors) color.setOnes();
+  return mesh;
+}
 
 SceneMesh MakeSceneMesh(int obj_id, Mesh mesh, int max_triangles) {
   SceneMesh m;
@@ -113,6 +126,21 @@ MeshLibrary LoadLibrary(const GeneratorConfig& config, const Rng& rng) {
     library.meshes.push_back(MakeSceneMesh(
         0, MakeTexturedPlane(kPlaneSizeMm, kPlaneCells, pool), 0));
   }
+  if (!config.texture_paths.empty()) {
+    library.textures = std::make_unique<PhotoTextures>(config.texture_paths);
+    library.white_plane = static_cast<int>(library.meshes.size());
+    library.meshes.push_back(MakeSceneMesh(
+        0, Whitened(MakeTexturedPlane(kPlaneSizeMm, kPlaneCells, pool)), 0));
+    // Books, boxes and screens: edges 40-450 mm, 16 sizes.
+    for (int i = 0; i < 16; ++i) {
+      const Eigen::Vector3f size(static_cast<float>(pool.Uniform(40, 450)),
+                                 static_cast<float>(pool.Uniform(40, 450)),
+                                 static_cast<float>(pool.Uniform(20, 350)));
+      library.white_boxes.push_back(static_cast<int>(library.meshes.size()));
+      library.meshes.push_back(MakeSceneMesh(
+          0, Whitened(MakeBox(size, Eigen::Vector3f::Ones(), pool)), 0));
+    }
+  }
   return library;
 }
 
@@ -121,6 +149,9 @@ struct Placement {
   int library_index = 0;
   Pose pose;  // object to camera (or to world, before the camera is chosen)
   uint16_t label = 0;
+  int texture = -1;  // PhotoTextures index, or -1: the mesh's own colours
+  double texture_mm = 0.0;
+  double albedo = 1.0;
 };
 
 // What one image shows; instances are the first num_instances placements,
@@ -310,6 +341,10 @@ TableScene ArrangeTable(const GeneratorConfig& config,
        i < test.distractors_per_scene && !library.distractors.empty(); ++i) {
     chosen.push_back(Pick(library.distractors, rng));
   }
+  const bool photos = library.textures != nullptr;
+  for (int i = 0; photos && i < test.photo_boxes_per_scene; ++i) {
+    chosen.push_back(Pick(library.white_boxes, rng));
+  }
 
   struct Candidate {
     Pose pose;  // resting, footprint centred at the origin
@@ -377,12 +412,43 @@ TableScene ArrangeTable(const GeneratorConfig& config,
       break;
     }
   }
+  // A photograph on a white surface, of random size.
+  auto textured = [&](Placement placement) {
+    placement.texture = rng.UniformInt(0, library.textures->size() - 1);
+    placement.texture_mm =
+        rng.Uniform(config.min_texture_mm, config.max_texture_mm);
+    placement.albedo = rng.Uniform(config.min_texture_albedo, 1.0);
+    return placement;
+  };
+  if (photos) {
+    for (Placement& placement : scene.objects) {
+      if (std::count(library.white_boxes.begin(), library.white_boxes.end(),
+                     placement.library_index)) {
+        placement = textured(placement);
+      }
+    }
+  }
   // The table: a textured plane under everything, random spin.
-  scene.objects.push_back(
-      {Pick(library.planes, rng),
-       Pose(RotationWithNormal(Eigen::Vector3d::UnitZ(), rng),
-            Eigen::Vector3d::Zero()),
-       kBackgroundLabel});
+  const Pose table(RotationWithNormal(Eigen::Vector3d::UnitZ(), rng),
+                   Eigen::Vector3d::Zero());
+  if (photos) {
+    scene.objects.push_back(
+        textured({library.white_plane, table, kBackgroundLabel}));
+  } else {
+    scene.objects.push_back(
+        {Pick(library.planes, rng), table, kBackgroundLabel});
+  }
+  // Walls: vertical photographs facing the table's centre.
+  for (int w = 0; photos && w < test.walls_per_scene; ++w) {
+    const double phi = rng.Uniform(0, 2 * M_PI);
+    const Eigen::Vector3d outward(std::cos(phi), std::sin(phi), 0.0);
+    const double distance =
+        rng.Uniform(test.min_wall_distance_mm, test.max_wall_distance_mm);
+    scene.objects.push_back(
+        textured({library.white_plane,
+                  Pose(RotationWithNormal(-outward, rng), distance * outward),
+                  static_cast<uint16_t>(kBackgroundLabel - 1 - w)}));
+  }
   return scene;
 }
 
@@ -404,9 +470,11 @@ ImagePlan PlanTestImage(const GeneratorConfig& config, const TableScene& scene,
   // shrinks the elevation range towards its minimum,
   //   max' = min + (max - min) / (1 + occlusion_level).
   const double max_elevation_deg =
-      test.min_elevation_deg +
-      (test.max_elevation_deg - test.min_elevation_deg) /
-          (1.0 + std::max(0.0, test.occlusion_level));
+      test.elevation_follows_occlusion
+          ? test.min_elevation_deg +
+                (test.max_elevation_deg - test.min_elevation_deg) /
+                    (1.0 + std::max(0.0, test.occlusion_level))
+          : test.max_elevation_deg;
   const double elevation =
       SampleElevation(test.min_elevation_deg, max_elevation_deg, rng);
   const Eigen::Vector3d target(rng.Gaussian(0, 0.15 * scene.radius_mm),
@@ -419,9 +487,9 @@ ImagePlan PlanTestImage(const GeneratorConfig& config, const TableScene& scene,
   const Pose world_to_camera(rotation, -rotation * center);
   ImagePlan plan;
   plan.num_instances = scene.num_targets;
-  for (const Placement& p : scene.objects) {
-    plan.placements.push_back(
-        {p.library_index, world_to_camera * p.pose, p.label});
+  for (Placement p : scene.objects) {
+    p.pose = world_to_camera * p.pose;
+    plan.placements.push_back(p);
   }
   return plan;
 }
@@ -527,8 +595,18 @@ ImageRecord RenderImage(const GeneratorConfig& config,
     depth_mm.setTo(0.0f, depth_mm > config.kinect.max_range_mm);
   }
 
-  // Colour: rendered surfaces over a random backdrop, then the sensor.
-  cv::Mat rgb = RandomBackdrop(camera.width(), camera.height(), rng);
+  // Colour: rendered surfaces (photographs on the white ones) over a
+  // random backdrop, then the sensor.
+  for (const Placement& p : plan.placements) {
+    if (p.texture < 0) continue;
+    library.textures->Apply(p.texture, p.texture_mm, p.albedo,
+                            scene.object_coordinates_mm, scene.label == p.label,
+                            &scene.color);
+  }
+  cv::Mat rgb = library.textures
+                    ? library.textures->RandomBackdrop(camera.width(),
+                                                       camera.height(), rng)
+                    : RandomBackdrop(camera.width(), camera.height(), rng);
   scene.color.copyTo(rgb, scene.depth_mm > 0);
   if (config.color_noise) rgb = ApplyColorNoise(rgb, config.color, rng);
   WriteColorImage(ImageName(scene_dir + "/rgb", plan.im_id), rgb);
@@ -630,6 +708,23 @@ void CheckConfig(const GeneratorConfig& config) {
   if (config.train.min_clutter_objects < 0 ||
       config.train.max_clutter_objects < config.train.min_clutter_objects) {
     throw Error("GeneratorConfig: clutter counts must satisfy 0 <= min <= max");
+  }
+  if (!(config.min_texture_mm > 0) ||
+      !(config.min_texture_albedo > 0 && config.min_texture_albedo <= 1) ||
+      config.max_texture_mm < config.min_texture_mm ||
+      config.test.walls_per_scene < 0 || config.test.walls_per_scene > 100 ||
+      config.test.photo_boxes_per_scene < 0 ||
+      !(config.test.min_wall_distance_mm > 0) ||
+      config.test.max_wall_distance_mm < config.test.min_wall_distance_mm) {
+    throw Error(
+        "GeneratorConfig: photo textures need 0 < min_texture_albedo <= 1, 0 < "
+        "min_texture_mm <= "
+        "max_texture_mm, 0 <= walls_per_scene <= 100, photo_boxes_per_scene "
+        ">= 0 and 0 < min_wall_distance_mm <= max_wall_distance_mm");
+  }
+  if (!(config.color.min_saturation_scale >= 0.0 &&
+        config.color.min_saturation_scale <= 1.0)) {
+    throw Error("GeneratorConfig: min_saturation_scale must lie in [0, 1]");
   }
 }
 

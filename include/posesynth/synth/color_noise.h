@@ -17,14 +17,17 @@ struct ColorNoiseConfig {
   double brightness_sigma = 0.08;  // all channels, multiplicative
   double max_blur_sigma_px = 0.8;  // Gaussian blur, sigma ~ U(0, max)
   double noise_sigma = 3.0;        // additive Gaussian, in 0..255 units
+  // Saturation scale s ~ U(min, 1): c' = g + s (c - g), g the pixel's grey
+  // (channel mean); a camera of washed-out colour such as the Kinect's.
+  double min_saturation_scale = 1.0;
 };
 
 // Lambert + ambient shading with a random light (the renderer's model).
 ShadingOptions RandomShading(const ColorNoiseConfig& config, Rng& rng);
 
 // A camera's image of the rendered colours bgr (CV_8UC3): colour jitter
-// c' = brightness * gain_c * c, a slight Gaussian blur, additive Gaussian
-// noise, rounded and clamped to 0..255.
+// c' = brightness * gain_c * c, the saturation scale, a slight Gaussian blur,
+// additive Gaussian noise, rounded and clamped to 0..255.
 cv::Mat ApplyColorNoise(const cv::Mat& bgr, const ColorNoiseConfig& config,
                         Rng& rng);
 

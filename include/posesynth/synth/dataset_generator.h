@@ -46,6 +46,17 @@ struct TestSplitConfig {
   // 0: objects spread out, little occlusion; 1: about LM-O's distribution
   // of visible fraction; larger: denser tables and lower cameras.
   double occlusion_level = 1.0;
+  // Whether the occlusion level lowers the highest elevation (see
+  // PlanTestImage). Off, elevations cover [min, max] whatever the level:
+  // LM-O's real frames see their objects from 10 to 88 degrees.
+  bool elevation_follows_occlusion = true;
+  // With photo textures (GeneratorConfig::texture_paths): vertical walls
+  // around the table at wall distances from its centre, and box distractors
+  // (edges 40-450 mm: books, boxes, screens) covered with photographs.
+  int walls_per_scene = 0;
+  double min_wall_distance_mm = 1500.0;
+  double max_wall_distance_mm = 3000.0;
+  int photo_boxes_per_scene = 0;
 };
 
 // Everything the generator needs. Meshes come from BOP dataset roots
@@ -59,6 +70,16 @@ struct GeneratorConfig {
   std::vector<std::string> distractor_roots;
   int num_primitives = 12;          // random boxes and cylinders (distractors)
   int num_background_textures = 8;  // textured planes (tables, walls)
+  // Photographs (files or directories of .jpg/.png/.webp) for the table,
+  // the walls, the backdrop and the photo boxes (PhotoTextures); empty:
+  // procedural textures and a random colour backdrop. A texture covers a
+  // square of side [min, max] mm on its surface.
+  std::vector<std::string> texture_paths;
+  double min_texture_mm = 200.0;
+  double max_texture_mm = 1200.0;
+  // Each textured surface reflects U(min_texture_albedo, 1) of its
+  // photograph: photographs are exposed brighter than most rooms.
+  double min_texture_albedo = 1.0;
   // Meshes are decimated to at most this many triangles for rendering
   // (0: full meshes). Poses and masks then refer to the decimated surface.
   int max_render_triangles = 0;
