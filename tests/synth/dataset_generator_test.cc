@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <sstream>
@@ -216,12 +218,97 @@ TEST(DatasetGenerator, NoiseFreeDepthIsTheRenderedSurface) {
             cv::countNonZero(frame.depth_mm > 0));
 }
 
+// The angle between the camera's optical axis and the normal of the plane
+// fitted (least squares) to the camera points of the pixels outside
+// `objects` that have depth.
+double TableTiltDeg(const Frame& frame, const cv::Mat& objects) {
+  std::vector<Eigen::Vector3d> points;
+  for (int y = 0; y < frame.depth_mm.rows; ++y) {
+    for (int x = 0; x < frame.depth_mm.cols; ++x) {
+      const float depth = frame.depth_mm.at<float>(y, x);
+      if (objects.at<uint8_t>(y, x) || !(depth > 0)) continue;
+      points.push_back(frame.camera.BackProject(Eigen::Vector2d(x, y), depth));
+    }
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3d& p : points) {
+    scatter += (p - mean) * (p - mean).transpose();
+  }
+  const Eigen::Vector3d normal =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter)
+          .eigenvectors()
+          .col(0);
+  return std::acos(std::abs(normal.z())) * 180.0 / M_PI;
+}
+
+TEST(DatasetGenerator,
+     PhotographsCoverTheTableAndTheCameraCanLookStraightDown) {
+  // One pure green photograph: wherever the table, a wall or a photo box
+  // shows, the rendered colour is a shade of green.
+  const std::string photos = OutputDir("photos_source");
+  fs::create_directories(photos);
+  cv::imwrite(photos + "/green.png",
+              cv::Mat(16, 16, CV_8UC3, cv::Scalar(0, 220, 0)));
+  GeneratorConfig config = TinyConfig();
+  config.num_scenes = 1;
+  config.images_per_scene = 2;
+  config.texture_paths = {photos};
+  config.test.walls_per_scene = 2;
+  config.test.photo_boxes_per_scene = 2;
+  config.test.elevation_follows_occlusion = false;
+  config.test.min_elevation_deg = 85.0;
+  config.test.max_elevation_deg = 89.0;
+  config.color_noise = false;
+  config.depth_noise = false;
+  const std::string root = OutputDir("photos");
+  const GenerationSummary summary = GenerateTestSplit(config, root, Rng(4));
+  EXPECT_EQ(summary.visib_fract.size(), 2u * 4u);
+  CheckSplit(root, "test", config, 4);
+  const BopDataset dataset(root);
+  for (int im_id = 0; im_id < 2; ++im_id) {
+    const Frame frame = dataset.LoadFrame("test", 0, im_id);
+    // Outside every annotated object, most pixels are green (the table
+    // fills the view from above; objects' shadows do not exist).
+    cv::Mat objects = cv::Mat::zeros(frame.rgb.size(), CV_8UC1);
+    for (size_t k = 0; k < frame.gt.size(); ++k) {
+      objects |= ReadMaskImage(dataset.MaskVisibPath("test", 0, im_id, k));
+    }
+    int green = 0, background = 0;
+    for (int y = 0; y < frame.rgb.rows; ++y) {
+      for (int x = 0; x < frame.rgb.cols; ++x) {
+        if (objects.at<uint8_t>(y, x)) continue;
+        const cv::Vec3b c = frame.rgb.at<cv::Vec3b>(y, x);
+        ++background;
+        green += c[1] > 20 && c[0] == 0 && c[2] == 0;
+      }
+    }
+    EXPECT_GT(green, 0.7 * background) << "image " << im_id;
+    // Seen from 85-89 degrees above the table, the optical axis lies
+    // within 10 degrees of the table's normal (the look-at point is
+    // jittered): the normal of the plane fitted to the background's depth.
+    EXPECT_LT(TableTiltDeg(frame, objects), 10.0) << "image " << im_id;
+  }
+  // Reproducible for a seed.
+  const std::string again = OutputDir("photos_again");
+  GenerateTestSplit(config, again, Rng(4));
+  EXPECT_EQ(Files(root), Files(again));
+}
+
 TEST(DatasetGenerator, RejectsBadSettings) {
   GeneratorConfig config = TinyConfig();
   config.obj_ids = {99};
   EXPECT_THROW(GenerateTestSplit(config, OutputDir("bad"), Rng(1)), Error);
   config = TinyConfig();
   config.images_per_scene = 0;
+  EXPECT_THROW(GenerateTestSplit(config, OutputDir("bad"), Rng(1)), Error);
+  config = TinyConfig();
+  config.texture_paths = {"/nonexistent/photos"};
+  EXPECT_THROW(GenerateTestSplit(config, OutputDir("bad"), Rng(1)), Error);
+  config = TinyConfig();
+  config.color.min_saturation_scale = 1.5;
   EXPECT_THROW(GenerateTestSplit(config, OutputDir("bad"), Rng(1)), Error);
   config = TinyConfig();
   config.models_root = "/nonexistent";
