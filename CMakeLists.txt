@@ -75,7 +75,8 @@ posesynth_module(render PUBLIC posesynth_io PRIVATE ${OSMESA_LIBRARIES}
                  meshoptimizer::meshoptimizer)
 posesynth_module(synth PUBLIC posesynth_render posesynth_io
                  PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
-posesynth_module(forest PUBLIC posesynth_io posesynth_render PRIVATE OpenMP::OpenMP_CXX)
+posesynth_module(forest PUBLIC posesynth_io posesynth_render PRIVATE OpenMP::OpenMP_CXX
+                 ZLIB::ZLIB)
 # The forest's feature probes round with floor(), one instruction (roundss)
 # from SSE4.1 on, a dozen before it; x86-64-v2 (SSE4.2, 2009 on) adds no FMA,
 # so results stay bit-identical to a baseline build.

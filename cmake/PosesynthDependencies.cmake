@@ -20,6 +20,7 @@ posesynth_require(assimp libassimp-dev)
 posesynth_require(meshoptimizer libmeshoptimizer-dev)
 posesynth_require(OpenMP libgomp1)
 posesynth_require(Torch libtorch-dev)
+posesynth_require(ZLIB zlib1g-dev)
 
 find_library(OSMESA_LIBRARIES NAMES OSMesa)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)

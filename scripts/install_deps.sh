@@ -9,6 +9,7 @@ packages=(
   libosmesa6-dev libgl-dev libassimp-dev
   libgflags-dev libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev nlohmann-json3-dev libnanoflann-dev libmeshoptimizer-dev
+  zlib1g-dev
   # Photographs for the generator's transfer settings (configs/transfer.flags).
   mate-backgrounds mypaint-data-extras
 )

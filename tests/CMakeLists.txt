@@ -36,6 +36,10 @@ endif()
 if(TARGET posesynth_forest_tests AND TARGET app_posesynth_train_forest)
   add_dependencies(posesynth_forest_tests app_posesynth_train_forest)
 endif()
+# The forest tests rewrite version 3 files (zlib) as the older versions.
+if(TARGET posesynth_forest_tests)
+  target_link_libraries(posesynth_forest_tests PRIVATE ZLIB::ZLIB)
+endif()
 
 if(POSESYNTH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

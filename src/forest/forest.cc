@@ -1,6 +1,7 @@
 #include "posesynth/forest/forest.h"
 
 #include <omp.h>
+#include <zlib.h>
 
 #include <chrono>
 #include <cmath>
@@ -87,6 +88,63 @@ void PutParameters(const ForestParameters& p, Writer* w) {
   w->Put<double>(p.mean_shift_bandwidth_mm);
   w->Put<double>(p.probe_smoothing.color_sigma_px);
   w->Put<int32_t>(p.probe_smoothing.depth_median_px);
+}
+
+// Version 3 stores what follows the magic and the version zlib-compressed,
+// after its uncompressed size (uint64):
+//   "PSFOREST" | version | size | deflate(objects ... trees | checksum).
+// The checksum is that of the uncompressed file, as in versions 1 and 2.
+constexpr size_t kHeaderSize = sizeof(kMagic) + sizeof(uint32_t);
+
+std::string Compressed(const std::string& uncompressed) {
+  const std::string body = uncompressed.substr(kHeaderSize);
+  uLongf size = compressBound(body.size());
+  std::string out(kHeaderSize + sizeof(uint64_t) + size, '\0');
+  std::memcpy(out.data(), uncompressed.data(), kHeaderSize);
+  const uint64_t body_size = body.size();
+  std::memcpy(out.data() + kHeaderSize, &body_size, sizeof(body_size));
+  char* compressed = out.data() + kHeaderSize + sizeof(uint64_t);
+  if (compress2(reinterpret_cast<Bytef*>(compressed), &size,
+                reinterpret_cast<const Bytef*>(body.data()), body.size(),
+                Z_DEFAULT_COMPRESSION) != Z_OK) {
+    throw Error("forest file: zlib compression failed");
+  }
+  out.resize(kHeaderSize + sizeof(uint64_t) + size);
+  return out;
+}
+
+// The file as versions 1 and 2 lay it out: data itself for them, the
+// uncompressed body after the header for version 3. Anything else is
+// returned unchanged for Load to reject.
+std::string Decompressed(const std::string& path, const std::string& data) {
+  if (data.size() < kHeaderSize + sizeof(uint64_t) ||
+      std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
+    return data;
+  }
+  uint32_t version;
+  std::memcpy(&version, data.data() + sizeof(kMagic), sizeof(version));
+  if (version < 3) return data;
+  uint64_t body_size;
+  std::memcpy(&body_size, data.data() + kHeaderSize, sizeof(body_size));
+  // deflate compresses at most about 1032:1.
+  const size_t compressed_size = data.size() - kHeaderSize - sizeof(uint64_t);
+  if (body_size > 1100 * static_cast<uint64_t>(compressed_size) + 64) {
+    throw Error(path + ": forest file is corrupt (impossible size " +
+                std::to_string(body_size) + ")");
+  }
+  std::string out(kHeaderSize + body_size, '\0');
+  std::memcpy(out.data(), data.data(), kHeaderSize);
+  uLongf size = body_size;
+  const int status =
+      uncompress(reinterpret_cast<Bytef*>(out.data() + kHeaderSize), &size,
+                 reinterpret_cast<const Bytef*>(data.data() + kHeaderSize +
+                                                sizeof(uint64_t)),
+                 compressed_size);
+  if (status != Z_OK || size != body_size) {
+    throw Error(path + ": forest file is truncated or corrupt (zlib: " +
+                std::to_string(status) + ")");
+  }
+  return out;
 }
 
 ForestParameters GetParameters(uint32_t version, Reader* r) {
@@ -278,23 +336,36 @@ void Forest::Save(const std::string& path) const {
   }
   const uint64_t checksum = Fnv1a64(w.buffer().data(), w.buffer().size());
   w.Put<uint64_t>(checksum);
+  const std::string file_data = Compressed(w.buffer());
 
   const std::filesystem::path parent =
       std::filesystem::path(path).parent_path();
   std::error_code error;
   if (!parent.empty()) std::filesystem::create_directories(parent, error);
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw Error(path + ": cannot open the forest file for writing");
-  file.write(w.buffer().data(),
-             static_cast<std::streamsize>(w.buffer().size()));
-  if (!file) throw Error(path + ": writing the forest file failed");
+  const std::string temporary = path + ".partial";
+  {
+    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
+    if (!file) {
+      throw Error(temporary + ": cannot open the forest file for writing");
+    }
+    file.write(file_data.data(),
+               static_cast<std::streamsize>(file_data.size()));
+    file.close();
+    if (!file) throw Error(temporary + ": writing the forest file failed");
+  }
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    throw Error(path + ": cannot rename " + temporary +
+                " to it: " + error.message());
+  }
 }
 
 Forest Forest::Load(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw Error(path + ": cannot open the forest file");
-  const std::string data((std::istreambuf_iterator<char>(file)),
-                         std::istreambuf_iterator<char>());
+  const std::string data =
+      Decompressed(path, std::string((std::istreambuf_iterator<char>(file)),
+                                     std::istreambuf_iterator<char>()));
   if (data.size() < sizeof(kMagic) ||
       std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
     throw Error(path + ": not a posesynth forest file (no PSFOREST magic)");
@@ -302,7 +373,7 @@ Forest Forest::Load(const std::string& path) {
   Reader header(path, data.data() + sizeof(kMagic),
                 data.size() - sizeof(kMagic));
   const uint32_t version = header.Get<uint32_t>("format version");
-  if (version != 1 && version != kForestFileVersion) {
+  if (version < 1 || version > kForestFileVersion) {
     throw Error(path + ": forest file format version " +
                 std::to_string(version) + ", this build reads versions 1 to " +
                 std::to_string(kForestFileVersion));

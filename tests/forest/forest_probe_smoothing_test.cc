@@ -3,6 +3,7 @@
 // the filters) still load. What the filters do to noisy images is tested in
 // forest_bop_test.cc, on the generator's sensor noise.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cstring>
 #include <fstream>
@@ -144,13 +145,57 @@ uint64_t Fnv1a64(const std::string& bytes) {
   return hash;
 }
 
-// Version 1 predates the filters: the same layout without the 12 bytes
+// The bytes of a version 2 file of the forest saved at `path` (version 3):
+// the magic, the version, then what version 3 stores deflated after its
+// uncompressed size, with the checksum of those bytes.
+std::string VersionTwoBytes(const std::string& path) {
+  const std::string file = ReadBytes(path);
+  constexpr size_t kHeader = 8 + 4;
+  uint64_t size;
+  std::memcpy(&size, file.data() + kHeader, sizeof(size));
+  std::string bytes(kHeader + size, '\0');
+  std::memcpy(bytes.data(), file.data(), kHeader);
+  uLongf out_size = size;
+  EXPECT_EQ(
+      uncompress(reinterpret_cast<Bytef*>(bytes.data() + kHeader), &out_size,
+                 reinterpret_cast<const Bytef*>(file.data() + kHeader +
+                                                sizeof(uint64_t)),
+                 file.size() - kHeader - sizeof(uint64_t)),
+      Z_OK);
+  // The checksum covers the version too.
+  const uint32_t version = 2;
+  std::memcpy(&bytes[8], &version, sizeof(version));
+  bytes.resize(bytes.size() - sizeof(uint64_t));
+  const uint64_t checksum = Fnv1a64(bytes);
+  bytes.append(reinterpret_cast<const char*>(&checksum), sizeof(checksum));
+  return bytes;
+}
+
+void WriteFile(const std::string& path, const std::string& bytes) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// Version 2 is version 3 uncompressed; its checksum covers the same bytes.
+TEST_F(ForestProbeSmoothingTest, VersionTwoFilesLoadAsTheyWere) {
+  const std::string path = TempPath("filtered_v3.bin");
+  filtered_->Save(path);
+  const std::string old_path = TempPath("version2.bin");
+  WriteFile(old_path, VersionTwoBytes(path));
+  const Forest loaded = Forest::Load(old_path);
+  EXPECT_EQ(loaded.parameters().ToString(), filtered_->parameters().ToString());
+  ExpectSamePrediction(*filtered_, loaded, test_scenes_->front());
+  // Compression keeps less than half of the bytes.
+  EXPECT_LT(ReadBytes(path).size(), ReadBytes(old_path).size() / 2);
+}
+
+// Version 1 predates the filters: version 2's layout without the 12 bytes
 // (double sigma, int32 window) after the other parameters, and the FNV-1a
 // 64 checksum of all bytes before it at the end.
 TEST_F(ForestProbeSmoothingTest, VersionOneFilesLoadUnfiltered) {
   const std::string path = TempPath("unfiltered.bin");
   unfiltered_->Save(path);
-  std::string bytes = ReadBytes(path);
+  std::string bytes = VersionTwoBytes(path);
   bytes.resize(bytes.size() - sizeof(uint64_t));  // the checksum
   const uint32_t version = 1;
   std::memcpy(&bytes[8], &version, sizeof(version));
@@ -162,10 +207,7 @@ TEST_F(ForestProbeSmoothingTest, VersionOneFilesLoadUnfiltered) {
   const uint64_t checksum = Fnv1a64(bytes);
   bytes.append(reinterpret_cast<const char*>(&checksum), sizeof(checksum));
   const std::string old_path = TempPath("version1.bin");
-  {
-    std::ofstream file(old_path, std::ios::binary | std::ios::trunc);
-    file.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  }
+  WriteFile(old_path, bytes);
   const Forest loaded = Forest::Load(old_path);
   EXPECT_EQ(loaded.parameters().ToString(),
             unfiltered_->parameters().ToString());

@@ -58,8 +58,10 @@ class Forest {
   // Binary file: magic "PSFOREST", format version, a header with the
   // objects (id, box), the parameters, the training seed and the number of
   // training pixels, the trees, and an FNV-1a 64-bit checksum of everything
-  // before it. Save creates missing parent directories and throws when the
-  // file cannot be written; Load throws
+  // before it, all after the version zlib-compressed from version 3 on.
+  // Save creates missing parent directories, writes a temporary file beside
+  // `path` and renames it, so that `path` is whole or untouched, and throws
+  // when the file cannot be written; Load throws
   // posesynth::Error naming the file when it is missing, foreign, of
   // another version, truncated, corrupt or inconsistent.
   void Save(const std::string& path) const;
@@ -91,8 +93,9 @@ class Forest {
   NeighbourhoodConsensus neighbourhood_consensus_;
 };
 
-// The version Forest::Save writes. Forest::Load also reads version 1, which
-// predates ProbeSmoothing: its forests probe unfiltered images.
-inline constexpr uint32_t kForestFileVersion = 2;
+// The version Forest::Save writes: version 2 compressed with zlib (about a
+// third of the size). Forest::Load also reads version 2 and version 1,
+// which predates ProbeSmoothing: its forests probe unfiltered images.
+inline constexpr uint32_t kForestFileVersion = 3;
 
 }  // namespace posesynth
