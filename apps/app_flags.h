@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <fstream>
 #include <string>
 #include <vector>
 
+#include "flagfile.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -23,36 +23,11 @@ inline void ParseAppFlags(int* argc, char*** argv) {
   static std::vector<std::string> storage;
   int skipped = 0;
   std::vector<std::string> files;
-  // Expands one flagfile (and those it names) into known flags.
-  const auto expand = [&](const std::string& path, auto& self) -> void {
-    std::ifstream in(path);
-    if (!in) {
-      std::fprintf(stderr, "error: cannot read flagfile %s\n", path.c_str());
-      std::exit(1);
-    }
-    files.push_back(path);
-    std::string line;
-    while (std::getline(in, line)) {
-      const size_t begin = line.find_first_not_of(" \t");
-      if (begin == std::string::npos || line[begin] != '-') continue;
-      line = line.substr(begin, line.find_last_not_of(" \t\r") + 1 - begin);
-      std::string name = line.substr(line.find_first_not_of('-'));
-      name = name.substr(0, name.find('='));
-      if (name == "flagfile") {
-        self(line.substr(line.find('=') + 1), self);
-        continue;
-      }
-      gflags::CommandLineFlagInfo info;
-      const bool known =
-          gflags::GetCommandLineFlagInfo(name.c_str(), &info) ||
-          (name.rfind("no", 0) == 0 &&
-           gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info));
-      if (known) {
-        storage.push_back(line);
-      } else {
-        ++skipped;
-      }
-    }
+  const auto is_known = [](const std::string& name) {
+    gflags::CommandLineFlagInfo info;
+    return gflags::GetCommandLineFlagInfo(name.c_str(), &info) ||
+           (name.rfind("no", 0) == 0 &&
+            gflags::GetCommandLineFlagInfo(name.substr(2).c_str(), &info));
   };
   storage.push_back((*argv)[0]);
   for (int i = 1; i < *argc; ++i) {
@@ -60,7 +35,17 @@ inline void ParseAppFlags(int* argc, char*** argv) {
     const std::string::size_type dashes = arg.find_first_not_of('-');
     if (dashes != std::string::npos && dashes > 0 &&
         arg.compare(dashes, 9, "flagfile=") == 0) {
-      expand(arg.substr(dashes + 9), expand);
+      FlagfileContents contents;
+      try {
+        contents = ReadFlagfile(arg.substr(dashes + 9), is_known);
+      } catch (const Error& error) {
+        std::fprintf(stderr, "error: %s\n", error.what());
+        std::exit(1);
+      }
+      storage.insert(storage.end(), contents.flags.begin(),
+                     contents.flags.end());
+      files.insert(files.end(), contents.files.begin(), contents.files.end());
+      skipped += contents.skipped;
     } else {
       storage.push_back(arg);
     }

@@ -81,5 +81,31 @@ TEST(PosesynthEvalAppTest, BadInputNamesTheFileAndExitsWithOne) {
       << ReadText(log);
 }
 
+// A flagfile with a line of dashes only, or one that includes itself, is
+// named with its problem, and the program exits with 1 (it used to abort on
+// an uncaught std::out_of_range, and to recurse until the stack overflowed).
+TEST(PosesynthEvalAppTest, MalformedFlagfileIsNamedAndExitsWithOne) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "eval_app_flagfile";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string log = (dir / "log.txt").string();
+
+  const std::string dashes = (dir / "dashes.flags").string();
+  std::ofstream(dashes) << "--eval_unknown=1\n--\n";
+  EXPECT_EQ(RunApp("--flagfile=" + dashes, log), 1);
+  EXPECT_NE(ReadText(log).find(dashes + ":2: '--' names no flag"),
+            std::string::npos)
+      << ReadText(log);
+
+  const std::string itself = (dir / "itself.flags").string();
+  const std::string other = (dir / "other.flags").string();
+  std::ofstream(itself) << "--flagfile=" << other << "\n";
+  std::ofstream(other) << "--flagfile=" << itself << "\n";
+  EXPECT_EQ(RunApp("--flagfile=" + itself, log), 1);
+  EXPECT_NE(ReadText(log).find("flagfile " + itself + " includes itself"),
+            std::string::npos)
+      << ReadText(log);
+}
+
 }  // namespace
 }  // namespace posesynth
