@@ -59,7 +59,11 @@ const json& ListField(const json& entry, const std::string& key,
 ModelsInfo ReadModelsInfo(const std::string& path) {
   const json root = jf::ReadObject(path);
   ModelsInfo models_info;
-  for (const auto& [key, entry] : root.items()) {
+  for (const auto& item : root.items()) {
+    // Not a structured binding: C++17 lets no lambda capture one (clang
+    // refuses, gcc accepts).
+    const std::string& key = item.key();
+    const json& entry = item.value();
     size_t end = 0;
     int obj_id = -1;
     try {
