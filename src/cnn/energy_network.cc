@@ -9,7 +9,6 @@
 namespace posesynth {
 namespace {
 
-constexpr int kNumLayers = EnergyNetwork::kNumLayers;
 constexpr int kNumConvLayers = 4;
 
 struct LayerShape {
