@@ -112,6 +112,7 @@ if(POSESYNTH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(fuzz)
 
 install(TARGETS ${POSESYNTH_MODULES} posesynth EXPORT posesynthTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package posesynth needs to build, test and run.
 # Non-interactive; installs only what is missing; uses sudo when not root.
+#   scripts/install_deps.sh               what the build, tests and demo need
+#   scripts/install_deps.sh --sanitizers  also clang, libFuzzer and the
+#                                         sanitizer runtimes (scripts/fuzz.sh,
+#                                         scripts/sanitize.sh)
 set -euo pipefail
 
 packages=(
@@ -10,6 +14,14 @@ packages=(
   libgflags-dev libgoogle-glog-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtorch-dev nlohmann-json3-dev libnanoflann-dev libmeshoptimizer-dev
 )
+if [ "${1:-}" = "--sanitizers" ]; then
+  # clang-14 with libclang_rt (libFuzzer, ASan, UBSan, TSan) and
+  # llvm-symbolizer for the sanitizers' stack traces.
+  packages+=(clang libclang-rt-dev llvm)
+elif [ $# -gt 0 ]; then
+  echo "usage: scripts/install_deps.sh [--sanitizers]" >&2
+  exit 2
+fi
 
 missing=()
 for package in "${packages[@]}"; do
