@@ -50,6 +50,9 @@ nlohmann::json ReadObject(const std::string& path) {
                 (has_nan ? std::string(", NaN or Infinity is no JSON number")
                          : std::string()) +
                 " (" + e.what() + ")");
+  } catch (const nlohmann::json::out_of_range& e) {
+    throw Error(path + ": a number is beyond the range of a double (" +
+                e.what() + ")");
   }
   if (!json.is_object()) {
     throw Error(path + ": top level is " + TypeName(json) +

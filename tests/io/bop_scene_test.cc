@@ -245,6 +245,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "{\"3\": [{" POSESYNTH_R
                   ", \"cam_t_m2c\": [0, \"0\", 1], \"obj_id\": 1}]}",
                   {"image 3, instance 0", "'cam_t_m2c'", "expected a number"}},
+        Malformed{"gt_translation_beyond_double",
+                  "{\"3\": [{" POSESYNTH_R
+                  ", \"cam_t_m2c\": [0, 0, 65e480], \"obj_id\": 1}]}",
+                  {"a number is beyond the range of a double", "65e480"}},
         Malformed{"camera_missing_depth_scale",
                   "{\"5\": {" POSESYNTH_K "}}",
                   {"image 5", "'depth_scale' missing"}},
