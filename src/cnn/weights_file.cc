@@ -1,5 +1,6 @@
 #include "posesynth/cnn/weights_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -121,11 +122,18 @@ WeightsBlock ReadWeights(std::istream& in, const std::string& name) {
                 " parameters stored, the architecture (" + a.ToString() +
                 ") has " + std::to_string(a.NumParameters()));
   }
-  block.parameters.resize(count);
-  if (!in.read(reinterpret_cast<char*>(block.parameters.data()),
-               count * sizeof(float))) {
-    throw Error(name + ": truncated weights (reading " + std::to_string(count) +
-                " parameters)");
+  // Read in blocks, so that a count the file does not hold (truncated or
+  // corrupt) costs no more memory than the file itself.
+  constexpr uint64_t kBlockValues = 1u << 20;
+  while (block.parameters.size() < count) {
+    const size_t begin = block.parameters.size();
+    const size_t values = std::min(kBlockValues, count - begin);
+    block.parameters.resize(begin + values);
+    if (!in.read(reinterpret_cast<char*>(block.parameters.data() + begin),
+                 values * sizeof(float))) {
+      throw Error(name + ": truncated weights (reading " +
+                  std::to_string(count) + " parameters)");
+    }
   }
   char end[sizeof(kEndMark)];
   if (!in.read(end, sizeof(end)) ||

@@ -33,5 +33,21 @@ TEST(CnnArchitectureTest, RefusesInputsTooSmallAndZeroWidths) {
   EXPECT_THROW(a.Validate(), Error);
 }
 
+// Widths beyond kMaxWidth are refused, so that NumParameters of any accepted
+// architecture is exact (a weights file of width 2^31 overflowed it).
+TEST(CnnArchitectureTest, RefusesWidthsBeyondTheMaximum) {
+  CnnArchitecture a;
+  a.conv1 = a.conv2 = a.conv3 = a.conv4 = CnnArchitecture::kMaxWidth;
+  a.fc1 = a.fc2 = a.input_channels = CnnArchitecture::kMaxWidth;
+  EXPECT_NO_THROW(a.Validate());
+  const int64_t w = CnnArchitecture::kMaxWidth;
+  EXPECT_EQ(a.NumParameters(),
+            4 * (9 * w + 1) * w + 2 * (w + 1) * w + (w + 1) * 1);
+  a.fc2 = CnnArchitecture::kMaxWidth + 1;
+  EXPECT_THROW(a.Validate(), Error);
+  a.fc2 = 2147483647;
+  EXPECT_THROW(a.Validate(), Error);
+}
+
 }  // namespace
 }  // namespace posesynth

@@ -24,7 +24,11 @@ struct CnnArchitecture {
   int fc1 = 256;
   int fc2 = 256;
 
-  // Throws posesynth::Error naming the bad value.
+  // The widest layer Validate accepts: far beyond any trainable network, and
+  // small enough that NumParameters cannot overflow.
+  static constexpr int kMaxWidth = 1 << 16;
+  // Throws posesynth::Error naming the bad value: a width outside
+  // [1, kMaxWidth], an input below 14 px.
   void Validate() const;
   // Weights plus biases of all seven layers:
   //   sum over conv layers (9 c_in + 1) c_out + sum over fc (n_in + 1) n_out.
