@@ -115,8 +115,10 @@ TrainingState ReadCheckpoint(const std::string& path) {
     throw Error(path + ": log of " + std::to_string(rows) +
                 " rows for a checkpoint at step " + std::to_string(state.step));
   }
-  state.log.resize(rows);
-  for (TrainingLogRow& row : state.log) {
+  // Row by row, so that a row count the file does not hold costs no more
+  // memory than the file itself.
+  for (uint32_t r = 0; r < rows; ++r) {
+    TrainingLogRow& row = state.log.emplace_back();
     row.step = Get<int32_t>(in, path, "log");
     if (version == 1) {
       for (double* v : {&row.energy_ground_truth, &row.mean_sample_energy,

@@ -142,5 +142,31 @@ TEST(TrainingCheckpointTest, RefusesTruncatedAndForeignFiles) {
   std::remove(bad.c_str());
 }
 
+// A header that promises 2^24 log rows in a file of 40 bytes is refused as
+// truncated, after reading what is there (it used to allocate the 2^24 rows,
+// 2.4 GB, first).
+TEST(TrainingCheckpointTest, RefusesALogLongerThanTheFile) {
+  const std::string path = TempPath("forged_rows.ckpt");
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write("PSTRAINC", 8);
+    Put(out, uint32_t{2});
+    Put(out, int32_t{1 << 24});   // step
+    Put(out, -1.0);               // best accuracy
+    Put(out, int32_t{-1});        // best step
+    Put(out, uint32_t{0});        // rng state length
+    Put(out, uint32_t{1 << 24});  // log rows
+  }
+  try {
+    ReadCheckpoint(path);
+    ADD_FAILURE() << "a forged checkpoint was read";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find(path), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("truncated"), std::string::npos)
+        << error.what();
+  }
+  std::remove(path.c_str());
+}
+
 }  // namespace
 }  // namespace posesynth
