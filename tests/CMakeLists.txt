@@ -22,8 +22,10 @@ foreach(dir ${test_dirs})
       POSESYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       POSESYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       POSESYNTH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # Labelled by module: ctest -L '^(core|io)$' runs those modules' tests.
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       PROPERTIES LABELS ${module})
 endforeach()
 
 if(TARGET posesynth_estimate_tests AND TARGET app_posesynth_ablate)
