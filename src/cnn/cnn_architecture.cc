@@ -16,8 +16,8 @@ void CnnArchitecture::Validate() const {
   const int widths[] = {input_channels, conv1, conv2, conv3, conv4, fc1, fc2};
   for (int width : widths) {
     if (width <= 0 || width > kMaxWidth) {
-      throw Error("CnnArchitecture: every width must lie in [1, " +
-                  std::to_string(kMaxWidth) + "] (" + ToString() + ")");
+      throw Error("CnnArchitecture: every width must be positive and at most " +
+                  std::to_string(kMaxWidth) + " (" + ToString() + ")");
     }
   }
   if (input_size_px < 14) {
