@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "posesynth/core/error.h"
+#include "torch_errors.h"
 
 namespace posesynth {
 namespace {
@@ -144,7 +145,7 @@ EnergyNetwork::EnergyNetwork(const CnnArchitecture& architecture, Rng& rng,
   impl_->architecture = architecture;
   impl_->header.architecture = architecture;
   impl_->max_batch = max_batch;
-  impl_->Allocate();
+  TranslateTorchErrors("EnergyNetwork", [this] { impl_->Allocate(); });
   std::vector<float> values;
   values.reserve(architecture.NumParameters());
   for (const LayerShape& shape : LayerShapes(architecture)) {
@@ -201,160 +202,185 @@ const std::vector<std::string>& EnergyNetwork::LayerNames() {
 }
 
 std::vector<double> EnergyNetwork::Forward(const CnnInput& input) const {
-  const torch::Tensor x = impl_->InputTensor(input);
-  torch::NoGradGuard no_grad;
-  std::vector<double> energies;
-  energies.reserve(input.batch);
-  for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
-    const int64_t n = std::min<int64_t>(impl_->max_batch, input.batch - start);
-    const torch::Tensor chunk =
-        x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast);
-    const torch::Tensor out = impl_->Forward(chunk).to(torch::kFloat64);
-    const double* values = out.data_ptr<double>();
-    energies.insert(energies.end(), values, values + n);
-  }
-  return energies;
+  return TranslateTorchErrors("EnergyNetwork::Forward", [&] {
+    const torch::Tensor x = impl_->InputTensor(input);
+    torch::NoGradGuard no_grad;
+    std::vector<double> energies;
+    energies.reserve(input.batch);
+    for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
+      const int64_t n =
+          std::min<int64_t>(impl_->max_batch, input.batch - start);
+      const torch::Tensor chunk =
+          x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast);
+      const torch::Tensor out = impl_->Forward(chunk).to(torch::kFloat64);
+      const double* values = out.data_ptr<double>();
+      energies.insert(energies.end(), values, values + n);
+    }
+    return energies;
+  });
 }
 
 std::vector<double> EnergyNetwork::AccumulateGradient(
     const CnnInput& input, const std::vector<double>& weights,
     std::vector<double>* saturated_share) {
-  if (static_cast<int>(weights.size()) != input.batch) {
-    throw Error(
-        "EnergyNetwork::AccumulateGradient: " + std::to_string(weights.size()) +
-        " weights for a batch of " + std::to_string(input.batch));
-  }
-  const torch::Tensor x = impl_->InputTensor(input);
-  std::vector<double> energies;
-  energies.reserve(input.batch);
-  SaturationCount count;
-  for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
-    const int64_t n = std::min<int64_t>(impl_->max_batch, input.batch - start);
-    const torch::Tensor chunk =
-        x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast);
-    std::vector<torch::Tensor> hidden;
-    const torch::Tensor out =
-        impl_->Forward(chunk, saturated_share ? &hidden : nullptr);
-    if (saturated_share) count.Add(hidden, kSaturation);
-    const torch::Tensor w =
-        torch::from_blob(const_cast<double*>(weights.data()) + start, {n},
-                         torch::kFloat64)
-            .to(torch::kFloat32);
-    (out * w).sum().backward();
-    const torch::Tensor values = out.detach().to(torch::kFloat64);
-    energies.insert(energies.end(), values.data_ptr<double>(),
-                    values.data_ptr<double>() + n);
-  }
-  if (saturated_share) *saturated_share = count.Shares();
-  return energies;
+  return TranslateTorchErrors("EnergyNetwork::AccumulateGradient", [&] {
+    if (static_cast<int>(weights.size()) != input.batch) {
+      throw Error("EnergyNetwork::AccumulateGradient: " +
+                  std::to_string(weights.size()) + " weights for a batch of " +
+                  std::to_string(input.batch));
+    }
+    const torch::Tensor x = impl_->InputTensor(input);
+    std::vector<double> energies;
+    energies.reserve(input.batch);
+    SaturationCount count;
+    for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
+      const int64_t n =
+          std::min<int64_t>(impl_->max_batch, input.batch - start);
+      const torch::Tensor chunk =
+          x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast);
+      std::vector<torch::Tensor> hidden;
+      const torch::Tensor out =
+          impl_->Forward(chunk, saturated_share ? &hidden : nullptr);
+      if (saturated_share) count.Add(hidden, kSaturation);
+      const torch::Tensor w =
+          torch::from_blob(const_cast<double*>(weights.data()) + start, {n},
+                           torch::kFloat64)
+              .to(torch::kFloat32);
+      (out * w).sum().backward();
+      const torch::Tensor values = out.detach().to(torch::kFloat64);
+      energies.insert(energies.end(), values.data_ptr<double>(),
+                      values.data_ptr<double>() + n);
+    }
+    if (saturated_share) *saturated_share = count.Shares();
+    return energies;
+  });
 }
 
 void EnergyNetwork::ZeroGradient() {
-  for (torch::Tensor& p : impl_->parameters) {
-    if (p.grad().defined()) p.mutable_grad().zero_();
-  }
+  TranslateTorchErrors("EnergyNetwork::ZeroGradient", [&] {
+    for (torch::Tensor& p : impl_->parameters) {
+      if (p.grad().defined()) p.mutable_grad().zero_();
+    }
+  });
 }
 
 std::vector<float> EnergyNetwork::Gradient() const {
-  std::vector<float> gradient;
-  gradient.reserve(num_parameters());
-  for (const torch::Tensor& p : impl_->parameters) {
-    if (!p.grad().defined()) {
-      gradient.insert(gradient.end(), p.numel(), 0.0f);
-      continue;
+  return TranslateTorchErrors("EnergyNetwork::Gradient", [&] {
+    std::vector<float> gradient;
+    gradient.reserve(num_parameters());
+    for (const torch::Tensor& p : impl_->parameters) {
+      if (!p.grad().defined()) {
+        gradient.insert(gradient.end(), p.numel(), 0.0f);
+        continue;
+      }
+      const torch::Tensor g = p.grad().contiguous();
+      gradient.insert(gradient.end(), g.data_ptr<float>(),
+                      g.data_ptr<float>() + g.numel());
     }
-    const torch::Tensor g = p.grad().contiguous();
-    gradient.insert(gradient.end(), g.data_ptr<float>(),
-                    g.data_ptr<float>() + g.numel());
-  }
-  return gradient;
+    return gradient;
+  });
 }
 
 std::vector<double> EnergyNetwork::GradientNorms() const {
-  std::vector<double> norms(kNumLayers);
-  for (int layer = 0; layer < kNumLayers; ++layer) {
-    norms[layer] = std::sqrt(impl_->GradientSquaredNorm(layer));
-  }
-  return norms;
+  return TranslateTorchErrors("EnergyNetwork::GradientNorms", [&] {
+    std::vector<double> norms(kNumLayers);
+    for (int layer = 0; layer < kNumLayers; ++layer) {
+      norms[layer] = std::sqrt(impl_->GradientSquaredNorm(layer));
+    }
+    return norms;
+  });
 }
 
 std::vector<double> EnergyNetwork::SgdStep(double learning_rate) {
-  torch::NoGradGuard no_grad;
-  for (torch::Tensor& p : impl_->parameters) {
-    if (p.grad().defined()) p.add_(p.grad(), -learning_rate);
-  }
-  std::vector<double> steps = GradientNorms();
-  for (double& step : steps) step *= std::abs(learning_rate);
-  return steps;
+  return TranslateTorchErrors("EnergyNetwork::SgdStep", [&] {
+    torch::NoGradGuard no_grad;
+    for (torch::Tensor& p : impl_->parameters) {
+      if (p.grad().defined()) p.add_(p.grad(), -learning_rate);
+    }
+    std::vector<double> steps = GradientNorms();
+    for (double& step : steps) step *= std::abs(learning_rate);
+    return steps;
+  });
 }
 
 std::vector<double> EnergyNetwork::LayerNormalizedStep(double rate) {
-  torch::NoGradGuard no_grad;
-  std::vector<double> steps(kNumLayers, 0.0);
-  for (int layer = 0; layer < kNumLayers; ++layer) {
-    const double gradient_norm = std::sqrt(impl_->GradientSquaredNorm(layer));
-    if (!(gradient_norm > 0.0) || !std::isfinite(gradient_norm)) continue;
-    torch::Tensor& weight = impl_->parameters[2 * layer];
-    torch::Tensor& bias = impl_->parameters[2 * layer + 1];
-    const double norm = std::sqrt(weight.square().sum().item<double>() +
-                                  bias.square().sum().item<double>());
-    const double factor = rate * norm / gradient_norm;
-    for (torch::Tensor* p : {&weight, &bias}) {
-      if (p->grad().defined()) p->add_(p->grad(), -factor);
+  return TranslateTorchErrors("EnergyNetwork::LayerNormalizedStep", [&] {
+    torch::NoGradGuard no_grad;
+    std::vector<double> steps(kNumLayers, 0.0);
+    for (int layer = 0; layer < kNumLayers; ++layer) {
+      const double gradient_norm = std::sqrt(impl_->GradientSquaredNorm(layer));
+      if (!(gradient_norm > 0.0) || !std::isfinite(gradient_norm)) continue;
+      torch::Tensor& weight = impl_->parameters[2 * layer];
+      torch::Tensor& bias = impl_->parameters[2 * layer + 1];
+      const double norm = std::sqrt(weight.square().sum().item<double>() +
+                                    bias.square().sum().item<double>());
+      const double factor = rate * norm / gradient_norm;
+      for (torch::Tensor* p : {&weight, &bias}) {
+        if (p->grad().defined()) p->add_(p->grad(), -factor);
+      }
+      steps[layer] = factor * gradient_norm;
     }
-    steps[layer] = factor * gradient_norm;
-  }
-  return steps;
+    return steps;
+  });
 }
 
 std::vector<double> EnergyNetwork::SaturatedShare(const CnnInput& input,
                                                   double saturation) const {
-  const torch::Tensor x = impl_->InputTensor(input);
-  torch::NoGradGuard no_grad;
-  SaturationCount count;
-  for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
-    const int64_t n = std::min<int64_t>(impl_->max_batch, input.batch - start);
-    std::vector<torch::Tensor> hidden;
-    impl_->Forward(
-        x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast),
-        &hidden);
-    count.Add(hidden, saturation);
-  }
-  return count.Shares();
+  return TranslateTorchErrors("EnergyNetwork::SaturatedShare", [&] {
+    const torch::Tensor x = impl_->InputTensor(input);
+    torch::NoGradGuard no_grad;
+    SaturationCount count;
+    for (int64_t start = 0; start < input.batch; start += impl_->max_batch) {
+      const int64_t n =
+          std::min<int64_t>(impl_->max_batch, input.batch - start);
+      std::vector<torch::Tensor> hidden;
+      impl_->Forward(
+          x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast),
+          &hidden);
+      count.Add(hidden, saturation);
+    }
+    return count.Shares();
+  });
 }
 
 std::vector<float> EnergyNetwork::Parameters() const {
-  std::vector<float> values;
-  values.reserve(num_parameters());
-  for (const torch::Tensor& p : impl_->parameters) {
-    const torch::Tensor c = p.detach().contiguous();
-    values.insert(values.end(), c.data_ptr<float>(),
-                  c.data_ptr<float>() + c.numel());
-  }
-  return values;
+  return TranslateTorchErrors("EnergyNetwork::Parameters", [&] {
+    std::vector<float> values;
+    values.reserve(num_parameters());
+    for (const torch::Tensor& p : impl_->parameters) {
+      const torch::Tensor c = p.detach().contiguous();
+      values.insert(values.end(), c.data_ptr<float>(),
+                    c.data_ptr<float>() + c.numel());
+    }
+    return values;
+  });
 }
 
 void EnergyNetwork::SetParameters(const std::vector<float>& parameters) {
-  if (static_cast<int64_t>(parameters.size()) != num_parameters()) {
-    throw Error(
-        "EnergyNetwork::SetParameters: " + std::to_string(parameters.size()) +
-        " values for " + std::to_string(num_parameters()) + " parameters");
-  }
-  torch::NoGradGuard no_grad;
-  int64_t offset = 0;
-  for (torch::Tensor& p : impl_->parameters) {
-    const torch::Tensor source =
-        torch::from_blob(const_cast<float*>(parameters.data()) + offset,
-                         p.sizes(), torch::kFloat32);
-    p.copy_(source);
-    offset += p.numel();
-  }
+  TranslateTorchErrors("EnergyNetwork::SetParameters", [&] {
+    if (static_cast<int64_t>(parameters.size()) != num_parameters()) {
+      throw Error(
+          "EnergyNetwork::SetParameters: " + std::to_string(parameters.size()) +
+          " values for " + std::to_string(num_parameters()) + " parameters");
+    }
+    torch::NoGradGuard no_grad;
+    int64_t offset = 0;
+    for (torch::Tensor& p : impl_->parameters) {
+      const torch::Tensor source =
+          torch::from_blob(const_cast<float*>(parameters.data()) + offset,
+                           p.sizes(), torch::kFloat32);
+      p.copy_(source);
+      offset += p.numel();
+    }
+  });
 }
 
 void EnergyNetwork::ScaleOutputLayer(double factor) {
-  torch::NoGradGuard no_grad;
-  impl_->parameters[2 * kNumLayers - 2].mul_(factor);
-  impl_->parameters[2 * kNumLayers - 1].mul_(factor);
+  TranslateTorchErrors("EnergyNetwork::ScaleOutputLayer", [&] {
+    torch::NoGradGuard no_grad;
+    impl_->parameters[2 * kNumLayers - 2].mul_(factor);
+    impl_->parameters[2 * kNumLayers - 1].mul_(factor);
+  });
 }
 
 void EnergyNetwork::Save(const std::string& path) const {

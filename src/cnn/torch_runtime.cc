@@ -6,6 +6,7 @@
 #include <string>
 
 #include "posesynth/core/error.h"
+#include "torch_errors.h"
 
 namespace posesynth {
 
@@ -16,7 +17,8 @@ void ConfigureAllocatorForTorch(int num_threads) {
   }
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  at::set_num_threads(num_threads);
+  TranslateTorchErrors("ConfigureAllocatorForTorch",
+                       [num_threads] { at::set_num_threads(num_threads); });
 }
 
 }  // namespace posesynth

@@ -472,5 +472,25 @@ TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
   std::remove(bad.c_str());
 }
 
+// A network torch cannot allocate (C3 alone would take 36 PB) fails with the
+// posesynth::Error that callers catch, naming the network and torch's
+// reason, not with torch's own exception type.
+TEST_F(EnergyNetworkTest, TorchErrorsLeaveAsPosesynthErrors) {
+  CnnArchitecture huge = TinyArchitecture();
+  huge.conv1 = 1;
+  huge.conv2 = 1 << 20;
+  huge.conv3 = 1 << 30;
+  Rng rng(10);
+  try {
+    EnergyNetwork network(huge, rng);
+    FAIL() << "a network of " << huge.NumParameters()
+           << " parameters was allocated";
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    EXPECT_EQ(message.rfind("EnergyNetwork: ", 0), 0u) << message;
+    EXPECT_NE(message.find("allocate"), std::string::npos) << message;
+  }
+}
+
 }  // namespace
 }  // namespace posesynth
