@@ -1,9 +1,8 @@
 #pragma once
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <string>
@@ -26,10 +25,7 @@ inline void ParseAppFlags(int* argc, char*** argv) {
   // Expands one flagfile (and those it names) into known flags.
   const auto expand = [&](const std::string& path, auto& self) -> void {
     std::ifstream in(path);
-    if (!in) {
-      std::fprintf(stderr, "error: cannot read flagfile %s\n", path.c_str());
-      std::exit(1);
-    }
+    if (!in) throw Error(path + ": cannot read flagfile");
     files.push_back(path);
     std::string line;
     while (std::getline(in, line)) {
@@ -72,10 +68,10 @@ inline void ParseAppFlags(int* argc, char*** argv) {
   char** new_argv = pointers.data();
   gflags::ParseCommandLineFlags(&new_argc, &new_argv, true);
   if (skipped > 0) {
-    std::fprintf(stderr, "flags: %d flags of other programs in", skipped);
-    for (const std::string& file : files)
-      std::fprintf(stderr, " %s", file.c_str());
-    std::fprintf(stderr, " skipped\n");
+    std::string names;
+    for (const std::string& file : files) names += " " + file;
+    LOG(INFO) << "flags: " << skipped << " flags of other programs in" << names
+              << " skipped";
   }
   *argc = new_argc;
   *argv = new_argv;
@@ -109,23 +105,34 @@ inline std::vector<int> ParseIdList(const std::string& flag_name,
   return ids;
 }
 
-// The main() of every program: sets the usage line, parses the flags with
-// ParseAppFlags and returns run()'s exit code; a posesynth::Error or any
-// other exception becomes "<program>: <message>" on stderr and exit code 1.
+// The main() of every program: starts glog, sets the usage line, parses the
+// flags with ParseAppFlags and returns run()'s exit code. A posesynth::Error
+// or any other exception, from the flags or from run(), ends the program
+// with "<program>: <message>" logged as an error and exit code 1.
+//
+// glog logs to stderr only (FLAGS_logtostderr), not to its default files
+// under /tmp: a program's messages belong with its output, which a shell, a
+// test or a scheduler (Slurm's --error, GNU parallel's --results) already
+// keeps, while a set of files per run would pile up unseen
+// (FLAGS_alsologtostderr would write both). --logtostderr=false on the
+// command line restores glog's files (--log_dir).
 template <typename Run>
 int RunApp(const char* program, const char* usage, int argc, char** argv,
            Run run) {
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
   gflags::SetUsageMessage(usage);
-  ParseAppFlags(&argc, &argv);
   try {
+    ParseAppFlags(&argc, &argv);
     return run();
   } catch (const Error& error) {
-    std::fprintf(stderr, "%s: %s\n", program, error.what());
-    return 1;
+    LOG(ERROR) << program << ": " << error.what();
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s: unexpected error: %s\n", program, error.what());
-    return 1;
+    LOG(ERROR) << program << ": unexpected error: " << error.what();
+  } catch (...) {
+    LOG(ERROR) << program << ": unexpected error of unknown type";
   }
+  return 1;
 }
 
 }  // namespace posesynth

@@ -5,8 +5,8 @@
 // include it once.
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
-#include <iostream>
 #include <string>
 
 #include "posesynth/forest/forest.h"
@@ -38,12 +38,12 @@ inline NeighbourhoodConsensus NeighbourhoodConsensusFromFlags() {
 }
 
 // Forest::Load(path), predicting with the consensus of the flags (which it
-// prints).
+// logs).
 inline Forest LoadForestWithFlags(const std::string& path) {
   Forest forest = Forest::Load(path);
   forest.set_neighbourhood_consensus(NeighbourhoodConsensusFromFlags());
-  std::cout << "forest " << path << " predicts with "
-            << forest.neighbourhood_consensus().ToString() << std::endl;
+  LOG(INFO) << "forest " << path << " predicts with "
+            << forest.neighbourhood_consensus().ToString();
   return forest;
 }
 

@@ -11,13 +11,13 @@
 // writes /tmp/ablation.csv, /tmp/ablation.json and /tmp/ablation_instances.csv.
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -97,10 +97,9 @@ int Run() {
     MakeRefinementScheme(scheme, refinement);  // throws on an unknown name
   MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
 
-  std::printf("posesynth_ablate: seed %llu, energy %s\n%s\n",
-              static_cast<unsigned long long>(FLAGS_ablate_seed),
-              FLAGS_energy.c_str(),
-              gflags::CommandlineFlagsIntoString().c_str());
+  LOG(INFO) << "posesynth_ablate: seed " << FLAGS_ablate_seed << ", energy "
+            << FLAGS_energy << "\n"
+            << gflags::CommandlineFlagsIntoString();
 
   const Forest forest = LoadForestWithFlags(FLAGS_ablate_forest);
   std::map<int, ObjectModel> models, eval_models;
@@ -244,9 +243,9 @@ int Run() {
                 << r.estimate_energy << "," << r.truth_energy << "\n";
     }
     WriteFile(FLAGS_ablate_output + "_instances.csv", instances.str());
-    std::printf("wrote %s.csv, %s.json, %s_instances.csv\n",
-                FLAGS_ablate_output.c_str(), FLAGS_ablate_output.c_str(),
-                FLAGS_ablate_output.c_str());
+    LOG(INFO) << "wrote " << FLAGS_ablate_output << ".csv, "
+              << FLAGS_ablate_output << ".json, " << FLAGS_ablate_output
+              << "_instances.csv";
   }
   return 0;
 }

@@ -12,6 +12,7 @@
 // Rng(seed).Fork(k) whatever the shard and thread.
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <atomic>
@@ -19,7 +20,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -141,13 +141,13 @@ int Run() {
   }
   const size_t begin = frames.size() * FLAGS_shard / FLAGS_num_shards;
   const size_t end = frames.size() * (FLAGS_shard + 1) / FLAGS_num_shards;
-  std::cout << "posesynth_estimate: seed " << FLAGS_seed << ", energy "
+  LOG(INFO) << "posesynth_estimate: seed " << FLAGS_seed << ", energy "
             << FLAGS_energy << ", refinement " << FLAGS_refinement
             << ", frames " << begin << ".." << end << " of " << frames.size()
             << " (shard " << FLAGS_shard << "/" << FLAGS_num_shards << "), "
             << FLAGS_threads << " threads\n"
             << "configuration:\n"
-            << gflags::CommandlineFlagsIntoString() << std::flush;
+            << gflags::CommandlineFlagsIntoString();
 
   std::vector<std::vector<InstanceResult>> results(end - begin);
   std::vector<Failure> failures;
@@ -284,10 +284,10 @@ int Run() {
   }
   WriteBopResults(FLAGS_output, estimates);
 
-  std::printf("\n%zu estimates written to %s (stage timings: %s.timing.csv)\n",
-              estimates.size(), FLAGS_output.c_str(), FLAGS_output.c_str());
+  LOG(INFO) << estimates.size() << " estimates written to " << FLAGS_output
+            << " (stage timings: " << FLAGS_output << ".timing.csv)";
   for (const auto& failure : failures) {
-    std::printf("no estimate: %s\n", failure.why.c_str());
+    LOG(WARNING) << "no estimate: " << failure.why;
   }
   std::printf("%-26s %10s %10s\n", "per estimate", "median", "p90");
   auto row = [](const char* name, const std::vector<double>& v, double scale) {

@@ -8,6 +8,7 @@
 //   <out>/summary.json                the table's numbers
 //   <out>/accuracy_vs_occlusion.png   the occlusion plot
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <iostream>
 #include <sstream>
@@ -57,8 +58,8 @@ int Run() {
   const posesynth::BopDataset dataset(FLAGS_dataset);
   const std::vector<posesynth::PoseEstimate> estimates =
       posesynth::ReadBopResults(FLAGS_results);
-  std::cout << "Read " << estimates.size() << " estimates from "
-            << FLAGS_results << "\n";
+  LOG(INFO) << "read " << estimates.size() << " estimates from "
+            << FLAGS_results;
 
   const posesynth::Evaluation evaluation =
       posesynth::EvaluatePoseEstimates(dataset, estimates, options);
@@ -72,8 +73,8 @@ int Run() {
   posesynth::WriteAccuracyVersusOcclusionPlot(plot_path, summary);
 
   std::cout << "\n" << posesynth::FormatSummaryTable(summary) << "\n";
-  std::cout << "Wrote " << errors_path << "\n      " << summary_path
-            << "\n      " << plot_path << "\n";
+  LOG(INFO) << "wrote " << errors_path << ", " << summary_path << ", "
+            << plot_path;
   return 0;
 }
 
@@ -88,13 +89,13 @@ int main(int argc, char** argv) {
       "object and by occlusion, with the BOP errors per instance.",
       argc, argv, [] {
         // Deterministic: no random numbers, so no seed.
-        std::cout << "posesynth_eval --dataset=" << FLAGS_dataset
+        LOG(INFO) << "posesynth_eval --dataset=" << FLAGS_dataset
                   << " --split=" << FLAGS_split
                   << " --results=" << FLAGS_results << " --out=" << FLAGS_out
                   << " --objects=" << FLAGS_objects
                   << " --scene_ids=" << FLAGS_scene_ids
                   << " --correct_fraction_of_diameter="
-                  << FLAGS_correct_fraction_of_diameter << "\n";
+                  << FLAGS_correct_fraction_of_diameter;
         return Run();
       });
 }

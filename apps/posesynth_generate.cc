@@ -5,10 +5,10 @@
 //       --synth_output_dir=/tmp/lmo_synth
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -77,6 +77,7 @@ void Report(const posesynth::GenerationSummary& summary,
   std::vector<int> bins(10, 0);
   int below_half = 0, below_tenth = 0;
   for (double v : summary.visib_fract) {
+    CHECK(v >= 0.0 && v <= 1.0) << "visib_fract " << v << " outside [0, 1]";
     bins[std::min(9, static_cast<int>(v * 10.0))]++;
     below_half += v < 0.5;
     below_tenth += v < 0.1;
@@ -108,7 +109,7 @@ void Report(const posesynth::GenerationSummary& summary,
     throw posesynth::Error(output_dir +
                            ": the summary files cannot be written");
   }
-  std::printf("histogram: %s\n", csv_path.c_str());
+  LOG(INFO) << "histogram: " << csv_path;
 }
 
 }  // namespace
@@ -149,10 +150,8 @@ int Run() {
   config.num_threads = FLAGS_synth_num_threads;
   config.show_progress = true;
 
-  std::printf("posesynth_generate, seed %llu\n%s\n",
-              static_cast<unsigned long long>(FLAGS_synth_seed),
-              gflags::CommandlineFlagsIntoString().c_str());
-  std::fflush(stdout);
+  LOG(INFO) << "posesynth_generate, seed " << FLAGS_synth_seed << "\n"
+            << gflags::CommandlineFlagsIntoString();
   const posesynth::Rng rng(FLAGS_synth_seed);
   const std::string split_name = FLAGS_synth_split_name.empty()
                                      ? FLAGS_synth_split

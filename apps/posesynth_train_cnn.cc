@@ -14,11 +14,11 @@
 // and .png. The inference that starts the chains and validates is the one
 // posesynth_estimate runs, from the same flags (estimate_flags.h).
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 #include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <iostream>
 #include <map>
 #include <memory>
 #include <random>
@@ -187,9 +187,9 @@ int Run() {
         "--cnn_output_dir are required");
   }
   ConfigureAllocatorForTorch(FLAGS_cnn_threads);
-  std::cout << "posesynth_train_cnn, seed " << FLAGS_cnn_seed
+  LOG(INFO) << "posesynth_train_cnn, seed " << FLAGS_cnn_seed
             << ", configuration:\n"
-            << gflags::CommandlineFlagsIntoString() << std::endl;
+            << gflags::CommandlineFlagsIntoString();
   ::mkdir(FLAGS_cnn_output_dir.c_str(), 0755);
   const std::string out = FLAGS_cnn_output_dir + "/";
 
@@ -209,8 +209,8 @@ int Run() {
   const std::vector<StoredInstance> val_images =
       LoadInstances(val_dataset, FLAGS_cnn_val_split, FLAGS_cnn_val_max_images,
                     &validation_draw, val_objects, forest, "validation images");
-  std::cout << train_images.size() << " training instances, "
-            << val_images.size() << " validation instances" << std::endl;
+  LOG(INFO) << train_images.size() << " training instances, "
+            << val_images.size() << " validation instances";
 
   CnnArchitecture architecture;
   architecture.input_size_px = FLAGS_cnn_input_px;
@@ -227,9 +227,9 @@ int Run() {
   CnnInputEncoding encoding;
   encoding.depth_clip_diameters = FLAGS_cnn_depth_clip_diameters;
   network->SetInputEncoding(encoding);
-  std::cout << "network: " << architecture.ToString() << ", "
+  LOG(INFO) << "network: " << architecture.ToString() << ", "
             << network->num_parameters() << " parameters, "
-            << encoding.ToString() << std::endl;
+            << encoding.ToString();
   // The chance baseline: the same network before any step.
   network->Save(out + "cnn_initial_weights.pscnn");
 
@@ -302,6 +302,7 @@ int Run() {
   const TrainingState state = trainer.Run(
       FLAGS_cnn_seed, -1,
       [&](const TrainingLogRow& row) {
+        CHECK(progress) << "a training step before the trainer's start";
         progress->Advance();
         if (row.validation_accuracy < 0.0) return;
         // One line per validation: the accuracy and the learning's vital
@@ -320,8 +321,8 @@ int Run() {
       },
       [&](int steps_done) {
         if (steps_done > 0) {
-          std::cout << "resuming from " << config.checkpoint_path
-                    << " after step " << steps_done << std::endl;
+          LOG(INFO) << "resuming from " << config.checkpoint_path
+                    << " after step " << steps_done;
         }
         progress = std::make_unique<ProgressBar>(
             std::max(0, FLAGS_cnn_steps - steps_done),

@@ -11,10 +11,10 @@
 // that forest.
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -151,7 +151,7 @@ void Visualize(const Forest& forest, const BopDataset& dataset) {
       write_coordinates(prefix + "_combined_coordinates.png",
                         object.CombinedCoordinatesMm());
     }
-    std::cout << "wrote " << base << "_*.png\n";
+    LOG(INFO) << "wrote " << base << "_*.png";
   }
 }
 
@@ -160,15 +160,14 @@ int Run() {
   if (FLAGS_forest_input.empty() && FLAGS_forest_output.empty()) {
     throw Error("--forest_output is required when training");
   }
-  std::cout << "configuration:\n"
-            << gflags::CommandlineFlagsIntoString() << std::flush;
+  LOG(INFO) << "configuration:\n" << gflags::CommandlineFlagsIntoString();
   const BopDataset dataset(FLAGS_forest_dataset);
   nlohmann::json stats;
   Forest forest;
   if (!FLAGS_forest_input.empty()) {
     forest = Forest::Load(FLAGS_forest_input);
-    std::cout << "loaded " << FLAGS_forest_input << " (seed " << forest.seed()
-              << ", " << forest.parameters().ToString() << ")\n";
+    LOG(INFO) << "loaded " << FLAGS_forest_input << " (seed " << forest.seed()
+              << ", " << forest.parameters().ToString() << ")";
   } else {
     const ForestParameters parameters = ParametersFromFlags();
     TrainingDataOptions options;
@@ -185,8 +184,7 @@ int Run() {
     options.max_render_triangles = FLAGS_forest_max_render_triangles;
     options.probe_smoothing = parameters.probe_smoothing;
     options.num_threads = FLAGS_forest_num_threads;
-    std::cout << "seed " << FLAGS_forest_seed << ", " << parameters.ToString()
-              << std::endl;
+    LOG(INFO) << "seed " << FLAGS_forest_seed << ", " << parameters.ToString();
     const Rng rng(FLAGS_forest_seed);
     const TrainingSet training_set =
         BuildTrainingSet(dataset, options, rng.Fork(0));
@@ -215,15 +213,15 @@ int Run() {
         {"pixels", s.num_pixels}, {"leaf_pixels", s.num_leaf_pixels},
         {"images", s.num_images}, {"class_counts", s.class_counts},
         {"seconds", s.seconds},   {"trees", trees}};
-    std::cout << "saved " << FLAGS_forest_output << "\n";
+    LOG(INFO) << "saved " << FLAGS_forest_output;
   }
   stats["seed"] = forest.seed();
   stats["parameters"] = forest.parameters().ToString();
   forest.set_neighbourhood_consensus(NeighbourhoodConsensusFromFlags());
   stats["neighbourhood_consensus"] =
       forest.neighbourhood_consensus().ToString();
-  std::cout << "predicting with " << forest.neighbourhood_consensus().ToString()
-            << "\n";
+  LOG(INFO) << "predicting with "
+            << forest.neighbourhood_consensus().ToString();
 
   if (!FLAGS_forest_eval_split.empty()) {
     const std::vector<ObjectForestAccuracy> accuracies = EvaluateForest(
@@ -281,7 +279,7 @@ int Run() {
     std::ofstream file(json_path);
     if (!file) throw Error(json_path + ": cannot write the statistics");
     file << stats.dump(2) << "\n";
-    std::cout << "wrote " << json_path << "\n";
+    LOG(INFO) << "wrote " << json_path;
   }
   return 0;
 }

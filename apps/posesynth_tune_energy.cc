@@ -15,6 +15,7 @@
 //       --split=test --forest=/tmp/forest.bin
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -84,9 +85,9 @@ int Run() {
   const PoseEstimatorConfig config = EstimatorConfigFromFlags();
   BrachmannEnergyConfig energy_config = EnergyConfigFromFlags().brachmann;
   BrachmannEnergy energy(energy_config);
-  std::printf("posesynth_tune_energy: seed %llu\nconfiguration:\n%s",
-              static_cast<unsigned long long>(FLAGS_seed),
-              gflags::CommandlineFlagsIntoString().c_str());
+  LOG(INFO) << "posesynth_tune_energy: seed " << FLAGS_seed
+            << "\nconfiguration:\n"
+            << gflags::CommandlineFlagsIntoString();
 
   std::vector<std::pair<int, int>> frames;
   for (int scene_id : dataset.SceneIds(FLAGS_split)) {
@@ -182,6 +183,7 @@ int Run() {
       }
     }
   }
+  CHECK(!results.empty()) << "the grid of settings is empty";
   std::stable_sort(
       results.begin(), results.end(),
       [](const Result& a, const Result& b) { return a.percent > b.percent; });
