@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <memory>
 
@@ -233,7 +234,9 @@ TrainingSet BuildTrainingSet(const BopDataset& dataset,
                     options.leaf_background_pixels_per_image, &image_rng,
                     &leaf_rng),
                &out.pixels);
-      } catch (const Error& error) {
+      } catch (const std::exception& error) {
+        // An exception must not leave the OpenMP region (std::terminate):
+        // the first is rethrown after it as posesynth::Error.
 #pragma omp critical(forest_training_data_error)
         if (error_message.empty()) error_message = error.what();
       }
