@@ -34,6 +34,15 @@ inline int RunProgram(const std::string& program, const std::string& arguments,
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// Runs the program with the arguments, stdout to the file out and stderr to
+// the file err; its exit code, or -1 when it did not exit normally.
+inline int RunProgram(const std::string& program, const std::string& arguments,
+                      const std::string& out, const std::string& err) {
+  const int status = std::system(
+      (program + " " + arguments + " >" + out + " 2>" + err).c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 // An empty directory <build>/<name>_<pid> for a test suite's files: one per
 // process, since ctest runs a suite's tests in parallel processes, each
 // with its own set-up.
