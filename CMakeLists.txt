@@ -14,6 +14,7 @@ set(BUILD_SHARED_LIBS ON)
 
 option(POSESYNTH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(POSESYNTH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(POSESYNTH_BUILD_EXAMPLES "Build the examples of the library's API" ON)
 option(POSESYNTH_WERROR "Treat warnings in project code as errors" ON)
 
 include(GNUInstallDirs)
@@ -107,6 +108,22 @@ foreach(source ${app_sources})
   target_link_libraries(app_${app} PRIVATE posesynth gflags)
   list(APPEND POSESYNTH_APPS app_${app})
 endforeach()
+
+# Examples: examples/<name>.cc is the program examples/<name>, a user's
+# program of the library (posesynth::posesynth only, no app header).
+if(POSESYNTH_BUILD_EXAMPLES)
+  file(GLOB example_sources CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cc)
+  foreach(source ${example_sources})
+    get_filename_component(example ${source} NAME_WE)
+    add_executable(example_${example} ${source})
+    set_target_properties(example_${example} PROPERTIES
+        OUTPUT_NAME ${example}
+        RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+    target_compile_options(example_${example} PRIVATE ${POSESYNTH_WARNINGS})
+    target_link_libraries(example_${example} PRIVATE posesynth::posesynth)
+  endforeach()
+endif()
 
 if(POSESYNTH_BUILD_TESTS)
   enable_testing()
