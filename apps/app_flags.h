@@ -1,9 +1,8 @@
 #pragma once
 
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -18,7 +17,9 @@ namespace posesynth {
 // configs/paper.flags and configs/small.flags keep the settings of every
 // program in one file per scale, so each program takes from them the flags it
 // defines and skips the rest (and says how many). Flags given directly on the
-// command line are checked as usual: a misspelt one is an error.
+// command line are checked as usual: a misspelt one is an error. Throws
+// posesynth::Error naming a flagfile that cannot be read or is malformed
+// (ReadFlagfile).
 inline void ParseAppFlags(int* argc, char*** argv) {
   static std::vector<std::string> storage;
   int skipped = 0;
@@ -35,13 +36,8 @@ inline void ParseAppFlags(int* argc, char*** argv) {
     const std::string::size_type dashes = arg.find_first_not_of('-');
     if (dashes != std::string::npos && dashes > 0 &&
         arg.compare(dashes, 9, "flagfile=") == 0) {
-      FlagfileContents contents;
-      try {
-        contents = ReadFlagfile(arg.substr(dashes + 9), is_known);
-      } catch (const Error& error) {
-        std::fprintf(stderr, "error: %s\n", error.what());
-        std::exit(1);
-      }
+      const FlagfileContents contents =
+          ReadFlagfile(arg.substr(dashes + 9), is_known);
       storage.insert(storage.end(), contents.flags.begin(),
                      contents.flags.end());
       files.insert(files.end(), contents.files.begin(), contents.files.end());
@@ -57,10 +53,10 @@ inline void ParseAppFlags(int* argc, char*** argv) {
   char** new_argv = pointers.data();
   gflags::ParseCommandLineFlags(&new_argc, &new_argv, true);
   if (skipped > 0) {
-    std::fprintf(stderr, "flags: %d flags of other programs in", skipped);
-    for (const std::string& file : files)
-      std::fprintf(stderr, " %s", file.c_str());
-    std::fprintf(stderr, " skipped\n");
+    std::string names;
+    for (const std::string& file : files) names += " " + file;
+    LOG(INFO) << "flags: " << skipped << " flags of other programs in" << names
+              << " skipped";
   }
   *argc = new_argc;
   *argv = new_argv;
@@ -94,23 +90,34 @@ inline std::vector<int> ParseIdList(const std::string& flag_name,
   return ids;
 }
 
-// The main() of every program: sets the usage line, parses the flags with
-// ParseAppFlags and returns run()'s exit code; a posesynth::Error or any
-// other exception becomes "<program>: <message>" on stderr and exit code 1.
+// The main() of every program: starts glog, sets the usage line, parses the
+// flags with ParseAppFlags and returns run()'s exit code. A posesynth::Error
+// or any other exception, from the flags or from run(), ends the program
+// with "<program>: <message>" logged as an error and exit code 1.
+//
+// glog logs to stderr only (FLAGS_logtostderr), not to its default files
+// under /tmp: a program's messages belong with its output, which a shell, a
+// test or a scheduler (Slurm's --error, GNU parallel's --results) already
+// keeps, while a set of files per run would pile up unseen
+// (FLAGS_alsologtostderr would write both). --logtostderr=false on the
+// command line restores glog's files (--log_dir).
 template <typename Run>
 int RunApp(const char* program, const char* usage, int argc, char** argv,
            Run run) {
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
   gflags::SetUsageMessage(usage);
-  ParseAppFlags(&argc, &argv);
   try {
+    ParseAppFlags(&argc, &argv);
     return run();
   } catch (const Error& error) {
-    std::fprintf(stderr, "%s: %s\n", program, error.what());
-    return 1;
+    LOG(ERROR) << program << ": " << error.what();
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s: unexpected error: %s\n", program, error.what());
-    return 1;
+    LOG(ERROR) << program << ": unexpected error: " << error.what();
+  } catch (...) {
+    LOG(ERROR) << program << ": unexpected error of unknown type";
   }
+  return 1;
 }
 
 }  // namespace posesynth

@@ -9,6 +9,7 @@
 // generator's colours are from the camera's. Writes the table as CSV to
 // --output.
 #include <gflags/gflags.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -142,8 +143,8 @@ int main(int argc, char** argv) {
       "Colour statistics of each object's pixels inside its visible "
       "ground-truth masks.",
       argc, argv, [] {
-        std::printf("posesynth_color_stats: deterministic, no seed\n%s",
-                    gflags::CommandlineFlagsIntoString().c_str());
+        LOG(INFO) << "posesynth_color_stats: deterministic, no seed\n"
+                  << gflags::CommandlineFlagsIntoString();
         return posesynth::Run();
       });
 }
