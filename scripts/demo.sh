@@ -51,12 +51,20 @@ echo "== 6/6 the same with the learned energy (models/cnn_demo_lmo.pscnn)"
 "${bin}/posesynth_eval" --dataset="${out}/data" --split=test \
   --results="${out}/results_cnn.csv" --out="${out}/eval_cnn" \
   > "${out}/eval_cnn.txt"
+# And the CNN judging Brachmann's search: Brachmann's energy scores and
+# refines the hypotheses, the CNN chooses among the refined ones.
+"${bin}/posesynth_estimate" --flagfile="${flags}" --dataset="${out}/data" \
+  --split=test --forest="${out}/forest.bin" --threads="${threads}" \
+  --energy=cnn --cnn_weights=models/cnn_demo_lmo.pscnn \
+  --search_energy=brachmann --output="${out}/results_cascade.csv" \
+  > "${out}/estimate_cascade.txt"
+"${bin}/posesynth_eval" --dataset="${out}/data" --split=test \
+  --results="${out}/results_cascade.csv" --out="${out}/eval_cascade" \
+  > "${out}/eval_cascade.txt"
 echo "percent correct on the same instances, forest and hypotheses:"
-for energy in brachmann cnn; do
-  table="${out}/eval.txt"
-  [[ "${energy}" == cnn ]] && table="${out}/eval_cnn.txt"
-  awk -v energy="${energy}" '/^all instances/{
-    printf "  energy %-10s %5s of %5s instances correct, %6s %%\n", energy, $3, $4, $5}' \
-    "${table}"
+for row in "brachmann:eval" "cnn:eval_cnn" "cnn,search=brachmann:eval_cascade"; do
+  awk -v energy="${row%%:*}" '/^all instances/{
+    printf "  energy %-22s %5s of %5s instances correct, %6s %%\n", energy, $3, $4, $5}' \
+    "${out}/${row##*:}.txt"
 done
 echo "overlays: ${out}/overlays/ (e.g. ${out}/overlays/$(ls "${out}/overlays" | head -1))"
