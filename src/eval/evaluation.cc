@@ -10,6 +10,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/io/bop_scene.h"
@@ -214,12 +215,7 @@ Evaluation EvaluatePoseEstimates(const BopDataset& dataset,
 
 void WriteInstanceEvaluationsCsv(
     const std::string& path, const std::vector<InstanceEvaluation>& instances) {
-  const std::filesystem::path parent =
-      std::filesystem::path(path).parent_path();
-  std::error_code ignored;
-  if (!parent.empty()) std::filesystem::create_directories(parent, ignored);
-  std::ofstream out(path);
-  if (!out) throw Error(path + ": cannot be written");
+  std::ostringstream out;
   out << kInstanceEvaluationsCsvHeader << '\n';
   for (const InstanceEvaluation& i : instances) {
     out << i.scene_id << ',' << i.im_id << ',' << i.obj_id << ',' << i.gt_index
@@ -229,8 +225,7 @@ void WriteInstanceEvaluationsCsv(
         << ',' << FormatValue(i.translation_error_mm) << ','
         << FormatValue(i.visib_fract) << ',' << (i.correct ? 1 : 0) << '\n';
   }
-  out.flush();
-  if (!out) throw Error(path + ": writing failed");
+  WriteFileAtomically(path, out.str());
 }
 
 }  // namespace posesynth

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -162,15 +163,7 @@ void WriteSummaryJson(const std::string& path,
   json["num_unmatched_estimates"] = summary.num_unmatched_estimates;
   json["num_ignored_estimates"] = summary.num_ignored_estimates;
 
-  const std::filesystem::path parent =
-      std::filesystem::path(path).parent_path();
-  std::error_code ignored;
-  if (!parent.empty()) std::filesystem::create_directories(parent, ignored);
-  std::ofstream out(path);
-  if (!out) throw Error(path + ": cannot be written");
-  out << json.dump(2) << '\n';
-  out.flush();
-  if (!out) throw Error(path + ": writing failed");
+  WriteFileAtomically(path, json.dump(2) + "\n");
 }
 
 }  // namespace posesynth

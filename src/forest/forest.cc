@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 
@@ -337,27 +338,7 @@ void Forest::Save(const std::string& path) const {
   const uint64_t checksum = Fnv1a64(w.buffer().data(), w.buffer().size());
   w.Put<uint64_t>(checksum);
   const std::string file_data = Compressed(w.buffer());
-
-  const std::filesystem::path parent =
-      std::filesystem::path(path).parent_path();
-  std::error_code error;
-  if (!parent.empty()) std::filesystem::create_directories(parent, error);
-  const std::string temporary = path + ".partial";
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    if (!file) {
-      throw Error(temporary + ": cannot open the forest file for writing");
-    }
-    file.write(file_data.data(),
-               static_cast<std::streamsize>(file_data.size()));
-    file.close();
-    if (!file) throw Error(temporary + ": writing the forest file failed");
-  }
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    throw Error(path + ": cannot rename " + temporary +
-                " to it: " + error.message());
-  }
+  WriteFileAtomically(path, file_data);
 }
 
 Forest Forest::Load(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "bop_pose.h"
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -139,22 +140,11 @@ std::string FormatBopResultsRow(const PoseEstimate& estimate) {
 
 void WriteBopResults(const std::string& path,
                      const std::vector<PoseEstimate>& estimates) {
-  const std::filesystem::path parent =
-      std::filesystem::path(path).parent_path();
-  std::error_code error;
-  if (!parent.empty()) std::filesystem::create_directories(parent, error);
-  if (error) {
-    throw Error(path + ": cannot create directory " + parent.string() + " (" +
-                error.message() + ")");
-  }
-  std::ofstream file(path, std::ios::trunc);
-  if (!file) throw Error(path + ": results file cannot be written");
-  file << kBopResultsHeader << "\n";
+  std::string text = std::string(kBopResultsHeader) + "\n";
   for (const PoseEstimate& estimate : estimates) {
-    file << FormatBopResultsRow(estimate) << "\n";
+    text += FormatBopResultsRow(estimate) + "\n";
   }
-  file.close();
-  if (!file) throw Error(path + ": writing the results failed");
+  WriteFileAtomically(path, text);
 }
 
 }  // namespace posesynth

@@ -5,7 +5,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <vector>
 
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -41,22 +43,18 @@ std::string Describe(const cv::Mat& image) {
   return text.str();
 }
 
+// Encodes by the path's extension and writes the file atomically.
 void Write(const std::string& path, const cv::Mat& image, const char* what) {
-  const std::filesystem::path parent =
-      std::filesystem::path(path).parent_path();
-  std::error_code error;
-  if (!parent.empty()) std::filesystem::create_directories(parent, error);
-  if (error) {
-    throw Error(path + ": cannot create directory " + parent.string() + " (" +
-                error.message() + ")");
-  }
-  bool written = false;
+  const std::string extension = std::filesystem::path(path).extension();
+  std::vector<uint8_t> encoded;
+  bool ok = false;
   try {
-    written = cv::imwrite(path, image);
+    ok = !extension.empty() && cv::imencode(extension, image, encoded);
   } catch (const cv::Exception& e) {
     throw Error(path + ": cannot write " + what + " image (" + e.what() + ")");
   }
-  if (!written) throw Error(path + ": cannot write " + what + " image");
+  if (!ok) throw Error(path + ": cannot write " + what + " image");
+  WriteFileAtomically(path, std::string(encoded.begin(), encoded.end()));
 }
 
 }  // namespace

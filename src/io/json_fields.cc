@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -62,19 +63,7 @@ nlohmann::json ReadObject(const std::string& path) {
 }
 
 void WriteText(const std::string& path, const std::string& body) {
-  const std::filesystem::path parent =
-      std::filesystem::path(path).parent_path();
-  std::error_code error;
-  if (!parent.empty()) std::filesystem::create_directories(parent, error);
-  if (error) {
-    throw Error(path + ": cannot create directory " + parent.string() + " (" +
-                error.message() + ")");
-  }
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw Error(path + ": cannot be written");
-  file << body;
-  file.close();
-  if (!file) throw Error(path + ": writing failed");
+  WriteFileAtomically(path, body);
 }
 
 int ParseImageId(const std::string& key, const std::string& where) {

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/random_rotation.h"
@@ -648,9 +649,7 @@ void WriteCameraJson(const std::string& path, const Camera& camera,
   j["width"] = camera.width();
   j["height"] = camera.height();
   j["depth_scale"] = depth_scale;
-  std::ofstream out(path);
-  out << j.dump(1) << "\n";
-  if (!out) throw Error(path + ": cannot be written");
+  WriteFileAtomically(path, j.dump(1) + "\n");
 }
 
 // models/ (and models_eval/) of the targets, models_info.json, camera.json.

@@ -3,11 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "posesynth/cnn/energy_network.h"
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -90,8 +91,7 @@ void PutLayerValues(std::ostream& out, const std::vector<double>& values,
 
 void WriteTrainingLogCsv(const std::string& path,
                          const std::vector<TrainingLogRow>& log) {
-  std::ofstream out(path);
-  if (!out) throw Error(path + ": cannot open for writing");
+  std::ostringstream out;
   const std::vector<std::string>& layers = EnergyNetwork::LayerNames();
   out << "step,energy_ground_truth,mean_sample_energy,min_sample_energy,"
          "acceptance_rate,learning_rate,validation_accuracy_percent,"
@@ -116,7 +116,7 @@ void WriteTrainingLogCsv(const std::string& path,
     PutLayerValues(out, row.step_norm, EnergyNetwork::kNumLayers);
     out << ',' << row.seconds << '\n';
   }
-  if (!out) throw Error(path + ": write failed");
+  WriteFileAtomically(path, out.str());
 }
 
 void WriteTrainingLogPlot(const std::string& path,
@@ -160,7 +160,11 @@ void WriteTrainingLogPlot(const std::string& path,
       std::vector<std::string>(layers.begin(), layers.begin() + 6), num_steps);
   DrawPanel(image, 3 * kPanelHeight, "log10 gradient norm per layer", gradient,
             colors, layers, num_steps);
-  if (!cv::imwrite(path, image)) throw Error(path + ": cannot write PNG");
+  std::vector<uint8_t> png;
+  if (!cv::imencode(".png", image, png)) {
+    throw Error(path + ": cannot encode the PNG");
+  }
+  WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 
 }  // namespace posesynth
