@@ -91,7 +91,10 @@ Mesh ReadMesh(const std::string& path) {
   // faces). assimp's OBJ reader instead makes one vertex per face corner;
   // joining identical corners restores the file's vertices (split only where
   // a corner's normal or texture coordinate differs), in order of first use.
-  unsigned int flags = aiProcess_Triangulate | aiProcess_ValidateDataStructure;
+  // Polygons are triangulated below, not by aiProcess_Triangulate: assimp
+  // 5.2's triangulation aborts the process (ai_assert) on some malformed
+  // face lists (fuzz/regressions/mesh/).
+  unsigned int flags = aiProcess_ValidateDataStructure;
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return std::tolower(c); });
@@ -123,12 +126,23 @@ Mesh ReadMesh(const std::string& path) {
         mesh.colors.emplace_back(c.r, c.g, c.b);
       }
     }
+    // A polygon (v0, ..., vn-1) becomes the fan (v0, vi, vi+1); points and
+    // lines (fewer than 3 indices) are skipped.
     for (unsigned int f = 0; f < part->mNumFaces; ++f) {
       const aiFace& face = part->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines
-      mesh.triangles.emplace_back(offset + static_cast<int>(face.mIndices[0]),
-                                  offset + static_cast<int>(face.mIndices[1]),
-                                  offset + static_cast<int>(face.mIndices[2]));
+      for (unsigned int i = 0; i < face.mNumIndices; ++i) {
+        if (face.mIndices[i] >= part->mNumVertices) {
+          throw Error(path + ": face " + std::to_string(f) +
+                      " indexes vertex " + std::to_string(face.mIndices[i]) +
+                      " of " + std::to_string(part->mNumVertices));
+        }
+      }
+      for (unsigned int i = 1; i + 1 < face.mNumIndices; ++i) {
+        mesh.triangles.emplace_back(
+            offset + static_cast<int>(face.mIndices[0]),
+            offset + static_cast<int>(face.mIndices[i]),
+            offset + static_cast<int>(face.mIndices[i + 1]));
+      }
     }
   }
   if (ply_header.is_ply &&

@@ -307,5 +307,24 @@ TEST(MeshTest, BadFilesNameTheFile) {
   io_testing::ExpectErrorContains([&] { ReadMesh(truncated); }, {truncated});
 }
 
+// A binary PLY whose face list once made assimp's triangulation abort the
+// process (found by fuzz/mesh_fuzzer.cc): it now reads, or fails with an
+// error, like any other file.
+TEST(MeshTest, AMalformedFaceListDoesNotAbort) {
+  const std::string path =
+      std::string(POSESYNTH_SOURCE_DIR) +
+      "/fuzz/regressions/mesh/crash-ee279c1d13b32d47be5186f182d1eeeac567ec28";
+  try {
+    const Mesh mesh = ReadMesh(path);
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      EXPECT_TRUE(
+          (t.array() >= 0).all() &&
+          (t.array() < static_cast<int>(mesh.vertices_mm.size())).all());
+    }
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find(path), std::string::npos);
+  }
+}
+
 }  // namespace
 }  // namespace posesynth
