@@ -311,9 +311,8 @@ TEST(MeshTest, BadFilesNameTheFile) {
 // process (found by fuzz/mesh_fuzzer.cc): it now reads, or fails with an
 // error, like any other file.
 TEST(MeshTest, AMalformedFaceListDoesNotAbort) {
-  const std::string path =
-      std::string(POSESYNTH_SOURCE_DIR) +
-      "/fuzz/regressions/mesh/crash-ee279c1d13b32d47be5186f182d1eeeac567ec28";
+  const std::string path = std::string(POSESYNTH_SOURCE_DIR) +
+                           "/fuzz/regressions/mesh/malformed_face_list.ply";
   try {
     const Mesh mesh = ReadMesh(path);
     for (const Eigen::Vector3i& t : mesh.triangles) {
