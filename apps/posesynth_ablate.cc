@@ -14,22 +14,20 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "app_flags.h"
 #include "estimate_flags.h"
 #include "forest_flags.h"
 #include "posesynth/core/error.h"
+#include "posesynth/core/parallel_for.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
 #include "posesynth/energy/energy_factory.h"
@@ -142,87 +140,89 @@ int Run() {
 
   auto progress = std::make_unique<ProgressBar>(
       num_instances, "ablating refinement schemes", "instances");
-  std::atomic<size_t> next_frame{0};
-  std::mutex error_mutex;
-  std::string worker_error;
-  auto worker = [&]() {
-    try {
-      std::unique_ptr<Energy> energy =
-          MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
-      PoseEstimatorConfig config = EstimatorConfigFromFlags();
-      config.refinement = refinement;
-      const std::unique_ptr<Energy> search_energy = SearchEnergyFromFlags();
-      PoseEstimator estimator(config, *energy, search_energy.get());
-      std::vector<std::unique_ptr<RefinementScheme>> scheme_objects;
-      for (const std::string& scheme : schemes)
-        scheme_objects.push_back(MakeRefinementScheme(scheme, refinement));
-      for (size_t f = next_frame++; f < frames.size(); f = next_frame++) {
-        const Instance& head = frames[f].front();
-        const Frame frame =
-            dataset.LoadFrame(FLAGS_ablate_split, head.scene_id, head.im_id);
-        const ForestPrediction prediction =
-            forest.Predict(frame.rgb, frame.depth_mm, 1);
-        for (size_t k = 0; k < frames[f].size(); ++k) {
-          const Instance& instance = frames[f][k];
-          const int number = first_instance[f] + static_cast<int>(k);
-          Observation observation;
-          observation.camera = &frame.camera;
-          observation.depth_mm = &frame.depth_mm;
-          observation.prediction = &prediction.ForObject(instance.obj_id);
-          observation.model = &models.at(instance.obj_id);
-          const Pose& truth = frame.gt[instance.gt_index].pose;
-          const PoseErrors& pose_errors = *errors.at(instance.obj_id);
-
-          const uint64_t key =
-              (static_cast<uint64_t>(instance.scene_id) << 40) |
-              (static_cast<uint64_t>(instance.im_id) << 8) |
-              static_cast<uint64_t>(instance.gt_index);
-          Rng hypothesis_rng = Rng(FLAGS_ablate_seed).Fork(2 * key);
-          EstimateStats hypothesis_stats;
-          const std::vector<ScoredPose> hypotheses = estimator.ScoredHypotheses(
-              observation, hypothesis_rng, &hypothesis_stats);
-          const double truth_energy = energy->Evaluate(observation, truth);
-          for (size_t s = 0; s < schemes.size(); ++s) {
-            AblationRecord record;
-            record.scheme = schemes[s];
-            record.obj_id = instance.obj_id;
-            record.truth_energy = truth_energy;
-            EstimateStats stats = hypothesis_stats;
-            Pose estimate;
-            if (hypotheses.empty()) {
-              record.estimate_energy = energy->Evaluate(observation, estimate);
-            } else {
-              Rng scheme_rng = Rng(FLAGS_ablate_seed).Fork(2 * key + 1);
-              const ScoredPose refined =
-                  estimator.Refine(observation, hypotheses, *scheme_objects[s],
-                                   scheme_rng, &stats);
-              estimate = refined.pose;
-              record.estimate_energy = refined.energy;
-            }
-            record.correct =
-                !hypotheses.empty() && pose_errors.IsCorrect(estimate, truth);
-            record.rotation_error_deg =
-                PoseErrors::RotationErrorDeg(estimate, truth);
-            record.translation_error_mm =
-                PoseErrors::TranslationErrorMm(estimate, truth);
-            record.seconds = stats.total_s();
-            record.energy_evaluations = stats.energy_evaluations;
-            records[number].push_back(record);
-          }
-          progress->Advance();
-        }
-      }
-    } catch (const std::exception& e) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      worker_error = e.what();
-      next_frame = frames.size();
-    }
+  // Each thread's own energies, estimator and schemes.
+  struct ThreadState {
+    std::unique_ptr<Energy> energy, search_energy;
+    std::unique_ptr<PoseEstimator> estimator;
+    std::vector<std::unique_ptr<RefinementScheme>> schemes;
   };
-  std::vector<std::thread> threads;
-  for (int t = 0; t < FLAGS_ablate_threads; ++t) threads.emplace_back(worker);
-  for (std::thread& thread : threads) thread.join();
+  ParallelFor(
+      static_cast<int64_t>(frames.size()), FLAGS_ablate_threads,
+      [&]() -> ItemWorker {
+        auto state = std::make_shared<ThreadState>();
+        state->energy = MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
+        PoseEstimatorConfig config = EstimatorConfigFromFlags();
+        config.refinement = refinement;
+        state->search_energy = SearchEnergyFromFlags();
+        state->estimator = std::make_unique<PoseEstimator>(
+            config, *state->energy, state->search_energy.get());
+        for (const std::string& scheme : schemes)
+          state->schemes.push_back(MakeRefinementScheme(scheme, refinement));
+        return [&, state](int64_t item) {
+          const size_t f = static_cast<size_t>(item);
+          Energy* energy = state->energy.get();
+          PoseEstimator& estimator = *state->estimator;
+          const std::vector<std::unique_ptr<RefinementScheme>>& scheme_objects =
+              state->schemes;
+          const Instance& head = frames[f].front();
+          const Frame frame =
+              dataset.LoadFrame(FLAGS_ablate_split, head.scene_id, head.im_id);
+          const ForestPrediction prediction =
+              forest.Predict(frame.rgb, frame.depth_mm, 1);
+          for (size_t k = 0; k < frames[f].size(); ++k) {
+            const Instance& instance = frames[f][k];
+            const int number = first_instance[f] + static_cast<int>(k);
+            Observation observation;
+            observation.camera = &frame.camera;
+            observation.depth_mm = &frame.depth_mm;
+            observation.prediction = &prediction.ForObject(instance.obj_id);
+            observation.model = &models.at(instance.obj_id);
+            const Pose& truth = frame.gt[instance.gt_index].pose;
+            const PoseErrors& pose_errors = *errors.at(instance.obj_id);
+
+            const uint64_t key =
+                (static_cast<uint64_t>(instance.scene_id) << 40) |
+                (static_cast<uint64_t>(instance.im_id) << 8) |
+                static_cast<uint64_t>(instance.gt_index);
+            Rng hypothesis_rng = Rng(FLAGS_ablate_seed).Fork(2 * key);
+            EstimateStats hypothesis_stats;
+            const std::vector<ScoredPose> hypotheses =
+                estimator.ScoredHypotheses(observation, hypothesis_rng,
+                                           &hypothesis_stats);
+            const double truth_energy = energy->Evaluate(observation, truth);
+            for (size_t s = 0; s < schemes.size(); ++s) {
+              AblationRecord record;
+              record.scheme = schemes[s];
+              record.obj_id = instance.obj_id;
+              record.truth_energy = truth_energy;
+              EstimateStats stats = hypothesis_stats;
+              Pose estimate;
+              if (hypotheses.empty()) {
+                record.estimate_energy =
+                    energy->Evaluate(observation, estimate);
+              } else {
+                Rng scheme_rng = Rng(FLAGS_ablate_seed).Fork(2 * key + 1);
+                const ScoredPose refined =
+                    estimator.Refine(observation, hypotheses,
+                                     *scheme_objects[s], scheme_rng, &stats);
+                estimate = refined.pose;
+                record.estimate_energy = refined.energy;
+              }
+              record.correct =
+                  !hypotheses.empty() && pose_errors.IsCorrect(estimate, truth);
+              record.rotation_error_deg =
+                  PoseErrors::RotationErrorDeg(estimate, truth);
+              record.translation_error_mm =
+                  PoseErrors::TranslationErrorMm(estimate, truth);
+              record.seconds = stats.total_s();
+              record.energy_evaluations = stats.energy_evaluations;
+              records[number].push_back(record);
+            }
+            progress->Advance();
+          }
+        };
+      });
   progress.reset();  // its last line before the table
-  if (!worker_error.empty()) throw Error(worker_error);
 
   std::vector<AblationRecord> all;
   for (const auto& per_instance : records)

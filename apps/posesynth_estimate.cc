@@ -15,7 +15,6 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +32,7 @@
 #include "forest_flags.h"
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
+#include "posesynth/core/parallel_for.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
 #include "posesynth/eval/evaluation_summary.h"
@@ -157,16 +157,25 @@ int Run() {
   std::vector<std::vector<InstanceResult>> results(end - begin);
   std::vector<Failure> failures;
   std::mutex failures_mutex;
-  std::atomic<size_t> next(begin);
   ProgressBar progress(static_cast<int64_t>(end - begin), "estimating", "img");
-  auto worker = [&]() {
-    const std::unique_ptr<Energy> energy =
-        MakeEnergy(FLAGS_energy, energy_config);
-    const std::unique_ptr<Energy> search_energy = SearchEnergyFromFlags();
-    PoseEstimator estimator(estimator_config, *energy, search_energy.get());
+  // Each thread's own energies, estimator and overlay renderer.
+  struct ThreadState {
+    std::unique_ptr<Energy> energy, search_energy;
+    std::unique_ptr<PoseEstimator> estimator;
     std::unique_ptr<Renderer> overlay_renderer;
     std::map<int, int> overlay_meshes;
-    for (size_t k = next++; k < end; k = next++) {
+  };
+  ParallelFor(end - begin, FLAGS_threads, [&]() -> ItemWorker {
+    auto state = std::make_shared<ThreadState>();
+    state->energy = MakeEnergy(FLAGS_energy, energy_config);
+    state->search_energy = SearchEnergyFromFlags();
+    state->estimator = std::make_unique<PoseEstimator>(
+        estimator_config, *state->energy, state->search_energy.get());
+    return [&, state](int64_t item) {
+      PoseEstimator& estimator = *state->estimator;
+      std::unique_ptr<Renderer>& overlay_renderer = state->overlay_renderer;
+      std::map<int, int>& overlay_meshes = state->overlay_meshes;
+      const size_t k = begin + static_cast<size_t>(item);
       const FrameId& id = frames[k];
       const Frame frame = dataset.LoadFrame(FLAGS_split, id.scene_id, id.im_id);
       if (frame.depth_mm.empty() || frame.rgb.empty()) {
@@ -245,24 +254,8 @@ int Run() {
         WriteColorImage(FLAGS_overlays + name, overlay);
       }
       progress.Advance();
-    }
-  };
-  std::vector<std::thread> threads;
-  std::exception_ptr worker_error;
-  std::mutex error_mutex;
-  for (int t = 0; t < FLAGS_threads; ++t) {
-    threads.emplace_back([&]() {
-      try {
-        worker();
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!worker_error) worker_error = std::current_exception();
-        next = end;
-      }
-    });
-  }
-  for (std::thread& thread : threads) thread.join();
-  if (worker_error) std::rethrow_exception(worker_error);
+    };
+  });
 
   std::vector<PoseEstimate> estimates;
   std::ofstream timing(FLAGS_output + ".timing.csv");
