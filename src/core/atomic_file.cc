@@ -19,20 +19,21 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
   const std::string temporary = path + ".partial";
   {
     std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    if (!file) throw Error(temporary + ": cannot be opened for writing");
+    if (!file)
+      throw Error(path + ": cannot write (cannot open " + temporary + ")");
     file.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     file.close();
     if (!file) {
       std::filesystem::remove(temporary, error);
-      throw Error(temporary + ": writing failed");
+      throw Error(path + ": cannot write (writing " + temporary + " failed)");
     }
   }
   std::filesystem::rename(temporary, path, error);
   if (error) {
     std::error_code ignored;
     std::filesystem::remove(temporary, ignored);
-    throw Error(path + ": cannot rename " + temporary + " onto it (" +
-                error.message() + ")");
+    throw Error(path + ": cannot write (cannot rename " + temporary +
+                " onto it: " + error.message() + ")");
   }
 }
 

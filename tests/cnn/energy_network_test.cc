@@ -472,14 +472,15 @@ TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
   std::remove(bad.c_str());
 }
 
-// A network torch cannot allocate (C3 alone would take 36 PB) fails with the
-// posesynth::Error that callers catch, naming the network and torch's
-// reason, not with torch's own exception type.
+// A network torch cannot allocate (C3 alone, 3 x 3 x 65536 x 65536 floats,
+// would take 155 GB; 65536 is the widest layer an architecture may have)
+// fails with the posesynth::Error that callers catch, naming the network and
+// torch's reason, not with torch's own exception type.
 TEST_F(EnergyNetworkTest, TorchErrorsLeaveAsPosesynthErrors) {
   CnnArchitecture huge = TinyArchitecture();
   huge.conv1 = 1;
-  huge.conv2 = 1 << 20;
-  huge.conv3 = 1 << 30;
+  huge.conv2 = 65536;
+  huge.conv3 = 65536;
   Rng rng(10);
   try {
     EnergyNetwork network(huge, rng);

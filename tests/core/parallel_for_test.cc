@@ -26,19 +26,23 @@ TEST(ParallelForTest, EveryItemOnceWithOneWorkerPerThread) {
 }
 
 TEST(ParallelForTest, TheFirstErrorStopsTheOthersAndIsRethrown) {
+  // On one thread exactly the items before the failing one ran.
   std::atomic<int> done(0);
+  const auto fail_at_10 = [&]() {
+    return [&](int64_t item) {
+      if (item == 10) throw std::runtime_error("item 10 failed");
+      ++done;
+    };
+  };
   try {
-    ParallelFor(100000, 2, [&]() {
-      return [&](int64_t item) {
-        if (item == 10) throw std::runtime_error("item 10 failed");
-        ++done;
-      };
-    });
+    ParallelFor(1000, 1, fail_at_10);
     FAIL() << "the error must reach the caller";
   } catch (const std::runtime_error& error) {
     EXPECT_STREQ(error.what(), "item 10 failed");
   }
-  EXPECT_LT(done.load(), 100000 - 1);
+  EXPECT_EQ(done.load(), 10);
+  // On several, the error reaches the caller whichever thread met it.
+  EXPECT_THROW(ParallelFor(1000, 3, fail_at_10), std::runtime_error);
   // An error while making a worker counts the same.
   EXPECT_THROW(ParallelFor(10, 2,
                            []() -> ItemWorker {

@@ -68,7 +68,9 @@ TEST_F(CnnEnergyRefinementTest, CeresNeverRaisesTheLearnedEnergy) {
   // The reported energy is the network's at the returned pose.
   EXPECT_NEAR(energy_->Evaluate(observation, result.pose.pose),
               result.pose.energy, 1e-4 * (1.0 + std::abs(result.pose.energy)));
-  if (result.improved) EXPECT_LT(result.pose.energy, scored.energy);
+  if (result.improved) {
+    EXPECT_LT(result.pose.energy, scored.energy);
+  }
 }
 
 TEST_F(CnnEnergyRefinementTest, InlierThenCeresKeepsTheBestItSaw) {
