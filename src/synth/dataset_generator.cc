@@ -429,15 +429,21 @@ TableScene ArrangeTable(const GeneratorConfig& config,
       }
     }
   }
-  // The table: a textured plane under everything, random spin.
-  const Pose table(RotationWithNormal(Eigen::Vector3d::UnitZ(), rng),
-                   Eigen::Vector3d::Zero());
+  // The table: a textured plane under everything, random spin. (Without
+  // photographs the plane is drawn before the spin, as before photographs
+  // existed, so that those tables stay what they were for a seed.)
   if (photos) {
+    const Pose table(RotationWithNormal(Eigen::Vector3d::UnitZ(), rng),
+                     Eigen::Vector3d::Zero());
     scene.objects.push_back(
         textured({library.white_plane, table, kBackgroundLabel}));
   } else {
+    const int plane = Pick(library.planes, rng);
     scene.objects.push_back(
-        {Pick(library.planes, rng), table, kBackgroundLabel});
+        {plane,
+         Pose(RotationWithNormal(Eigen::Vector3d::UnitZ(), rng),
+              Eigen::Vector3d::Zero()),
+         kBackgroundLabel});
   }
   // Walls: vertical photographs facing the table's centre.
   for (int w = 0; photos && w < test.walls_per_scene; ++w) {
