@@ -21,7 +21,6 @@
 #include <cstdio>
 #include <map>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -59,18 +58,10 @@ int Run() {
   if (FLAGS_dataset.empty() || FLAGS_forest.empty()) {
     throw Error("--dataset and --forest are required");
   }
+  const std::vector<int> ids = ParseIdList("objects", FLAGS_objects);
   const BopDataset dataset(FLAGS_dataset);
   const Forest forest = LoadForestWithFlags(FLAGS_forest);
-  std::set<int> wanted;
-  std::stringstream ids(FLAGS_objects);
-  for (std::string item; std::getline(ids, item, ',');) {
-    if (item.empty()) continue;
-    try {
-      wanted.insert(std::stoi(item));
-    } catch (const std::exception&) {
-      throw Error("--objects: '" + item + "' is not an object id");
-    }
-  }
+  std::set<int> wanted(ids.begin(), ids.end());
   if (wanted.empty()) {
     for (const ForestObject& object : forest.objects()) {
       wanted.insert(object.obj_id);

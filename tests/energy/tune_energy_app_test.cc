@@ -71,5 +71,19 @@ TEST_F(TuneEnergyAppTest, NoForestIsNamedAndExitsWithOne) {
       << printed;
 }
 
+// "5x" is refused as by every program (ParseIdList), before any file is
+// read.
+TEST_F(TuneEnergyAppTest, AnObjectIdThatIsNotAnIntegerIsNamedAndExitsWithOne) {
+  EXPECT_EQ(testing::RunProgram(kApp,
+                                "--dataset=" + kLmoRoot + " --forest=" + dir_ +
+                                    "/unread.bin --objects=1,5x",
+                                log()),
+            1);
+  const std::string printed = ReadText(log());
+  EXPECT_NE(printed.find("--objects: '5x' is not an integer id"),
+            std::string::npos)
+      << printed;
+}
+
 }  // namespace
 }  // namespace posesynth
