@@ -62,6 +62,19 @@ inline void ParseAppFlags(int* argc, char*** argv) {
   *argv = new_argv;
 }
 
+// The non-empty items of a comma-separated list ("a,,b" -> {"a", "b"}).
+inline std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> items;
+  size_t begin = 0;
+  while (begin <= text.size()) {
+    size_t end = text.find(',', begin);
+    if (end == std::string::npos) end = text.size();
+    if (end > begin) items.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return items;
+}
+
 // A comma-separated list of integer ids ("1,5,6"; empty items skipped), as
 // the --*obj_ids and --objects flags take them. Throws posesynth::Error
 // naming the flag and the item that is not an integer ("5x" included).

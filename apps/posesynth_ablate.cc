@@ -55,15 +55,6 @@ DEFINE_string(ablate_output, "",
 namespace posesynth {
 namespace {
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ','))
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
-
 // One annotated instance of a selected object.
 struct Instance {
   int scene_id = 0;

@@ -9,7 +9,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -79,16 +78,6 @@ DEFINE_int32(synth_num_threads, 0,
 
 namespace {
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
-}
-
 // The visible-fraction histogram in 10% bins, as a table and as CSV/JSON.
 void Report(const posesynth::GenerationSummary& summary,
             const std::string& output_dir, const std::string& split,
@@ -147,7 +136,7 @@ int Run() {
   posesynth::GeneratorConfig config;
   config.models_root = FLAGS_synth_models_root;
   config.obj_ids = posesynth::ParseIdList("synth_obj_ids", FLAGS_synth_obj_ids);
-  config.distractor_roots = SplitList(FLAGS_synth_distractor_roots);
+  config.distractor_roots = posesynth::SplitList(FLAGS_synth_distractor_roots);
   config.num_primitives = FLAGS_synth_num_primitives;
   config.max_render_triangles = FLAGS_synth_max_render_triangles;
   config.camera =
@@ -168,7 +157,7 @@ int Run() {
   config.test.occlusion_level = FLAGS_synth_occlusion_level;
   config.test.elevation_follows_occlusion =
       FLAGS_synth_elevation_follows_occlusion;
-  config.texture_paths = SplitList(FLAGS_synth_texture_paths);
+  config.texture_paths = posesynth::SplitList(FLAGS_synth_texture_paths);
   config.min_texture_mm = FLAGS_synth_min_texture_mm;
   config.max_texture_mm = FLAGS_synth_max_texture_mm;
   config.min_texture_albedo = FLAGS_synth_min_texture_albedo;

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <istream>
 #include <ostream>
+#include <sstream>
 
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -144,17 +146,9 @@ WeightsBlock ReadWeights(std::istream& in, const std::string& name) {
 }
 
 void WriteWeightsFile(const std::string& path, const WeightsBlock& block) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(temporary + ": cannot open for writing");
-    WriteWeights(out, block);
-    out.flush();
-    if (!out) throw Error(temporary + ": write failed");
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    throw Error(path + ": cannot rename " + temporary + " onto it");
-  }
+  std::ostringstream out;
+  WriteWeights(out, block);
+  WriteFileAtomically(path, out.str());
 }
 
 WeightsBlock ReadWeightsFile(const std::string& path) {

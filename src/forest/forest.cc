@@ -98,15 +98,15 @@ void PutParameters(const ForestParameters& p, Writer* w) {
 constexpr size_t kHeaderSize = sizeof(kMagic) + sizeof(uint32_t);
 
 std::string Compressed(const std::string& uncompressed) {
-  const std::string body = uncompressed.substr(kHeaderSize);
-  uLongf size = compressBound(body.size());
+  const char* body = uncompressed.data() + kHeaderSize;
+  const uint64_t body_size = uncompressed.size() - kHeaderSize;
+  uLongf size = compressBound(body_size);
   std::string out(kHeaderSize + sizeof(uint64_t) + size, '\0');
   std::memcpy(out.data(), uncompressed.data(), kHeaderSize);
-  const uint64_t body_size = body.size();
   std::memcpy(out.data() + kHeaderSize, &body_size, sizeof(body_size));
   char* compressed = out.data() + kHeaderSize + sizeof(uint64_t);
   if (compress2(reinterpret_cast<Bytef*>(compressed), &size,
-                reinterpret_cast<const Bytef*>(body.data()), body.size(),
+                reinterpret_cast<const Bytef*>(body), body_size,
                 Z_DEFAULT_COMPRESSION) != Z_OK) {
     throw Error("forest file: zlib compression failed");
   }

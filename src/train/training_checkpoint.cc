@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -48,40 +50,31 @@ std::vector<double> GetValues(std::istream& in, const std::string& path) {
 }  // namespace
 
 void WriteCheckpoint(const std::string& path, const TrainingState& state) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(temporary + ": cannot open for writing");
-    out.write(kMagic, sizeof(kMagic));
-    Put(out, kVersion);
-    Put(out, static_cast<int32_t>(state.step));
-    Put(out, state.best_accuracy);
-    Put(out, static_cast<int32_t>(state.best_step));
-    Put(out, static_cast<uint32_t>(state.rng_state.size()));
-    out.write(state.rng_state.data(), state.rng_state.size());
-    Put(out, static_cast<uint32_t>(state.log.size()));
-    for (const TrainingLogRow& row : state.log) {
-      Put(out, static_cast<int32_t>(row.step));
-      for (double v :
-           {row.energy_ground_truth, row.mean_sample_energy,
-            row.min_sample_energy, row.acceptance_rate, row.learning_rate,
-            row.validation_accuracy, row.seconds}) {
-        Put(out, v);
-      }
-      Put(out, static_cast<int32_t>(row.validation_instances));
-      PutValues(out, row.saturated_share);
-      PutValues(out, row.gradient_norm);
-      PutValues(out, row.step_norm);
+  std::ostringstream out;
+  out.write(kMagic, sizeof(kMagic));
+  Put(out, kVersion);
+  Put(out, static_cast<int32_t>(state.step));
+  Put(out, state.best_accuracy);
+  Put(out, static_cast<int32_t>(state.best_step));
+  Put(out, static_cast<uint32_t>(state.rng_state.size()));
+  out.write(state.rng_state.data(), state.rng_state.size());
+  Put(out, static_cast<uint32_t>(state.log.size()));
+  for (const TrainingLogRow& row : state.log) {
+    Put(out, static_cast<int32_t>(row.step));
+    for (double v : {row.energy_ground_truth, row.mean_sample_energy,
+                     row.min_sample_energy, row.acceptance_rate,
+                     row.learning_rate, row.validation_accuracy, row.seconds}) {
+      Put(out, v);
     }
-    WriteWeights(out, {state.header, state.parameters});
-    WriteWeights(out, {state.header, state.best_parameters});
-    out.write(kEndMark, sizeof(kEndMark));
-    out.flush();
-    if (!out) throw Error(temporary + ": write failed");
+    Put(out, static_cast<int32_t>(row.validation_instances));
+    PutValues(out, row.saturated_share);
+    PutValues(out, row.gradient_norm);
+    PutValues(out, row.step_norm);
   }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    throw Error(path + ": cannot rename " + temporary + " onto it");
-  }
+  WriteWeights(out, {state.header, state.parameters});
+  WriteWeights(out, {state.header, state.best_parameters});
+  out.write(kEndMark, sizeof(kEndMark));
+  WriteFileAtomically(path, out.str());
 }
 
 TrainingState ReadCheckpoint(const std::string& path) {

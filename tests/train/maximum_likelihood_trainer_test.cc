@@ -360,7 +360,7 @@ TEST_F(MaximumLikelihoodTrainerTest, ResumedRunEqualsUninterruptedRun) {
   const TrainingState on_disk = ReadCheckpoint(path);
   EXPECT_EQ(on_disk.step, 6);
   EXPECT_EQ(on_disk.parameters, whole.parameters);
-  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+  EXPECT_FALSE(std::ifstream(path + ".partial").good());
 }
 
 }  // namespace

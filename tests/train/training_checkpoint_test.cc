@@ -65,7 +65,7 @@ TEST(TrainingCheckpointTest, RoundTripKeepsEveryField) {
   const std::string path = TempPath("state.ckpt");
   const TrainingState state = ExampleState();
   WriteCheckpoint(path, state);
-  EXPECT_FALSE(std::ifstream(path + ".tmp").good());
+  EXPECT_FALSE(std::ifstream(path + ".partial").good());
   const TrainingState read = ReadCheckpoint(path);
   EXPECT_EQ(read.step, 2);
   EXPECT_EQ(read.header.architecture, state.header.architecture);
