@@ -75,6 +75,8 @@ inline EnergyFactoryConfig EnergyConfigFromFlags() {
   b.max_triangles = FLAGS_energy_max_triangles;
   config.cnn.weights_path = FLAGS_cnn_weights;
   config.cnn.max_triangles = FLAGS_energy_max_triangles;
+  // The same E_B in a residual CNN energy as on its own.
+  config.cnn.brachmann = b;
   return config;
 }
 

@@ -60,6 +60,10 @@ DEFINE_int32(cnn_fc1, 256, "F1 neurons");
 DEFINE_int32(cnn_fc2, 256, "F2 neurons");
 DEFINE_double(cnn_output_layer_scale, 1000.0,
               "initial last-layer weights multiplied by this (Sec. 4.2)");
+DEFINE_double(cnn_brachmann_weight, 0.0,
+              "alpha of posesynth's residual energy E = alpha E_B + f: the "
+              "network learns a correction to Brachmann's energy (recorded in "
+              "the weights; docs/cnn_energy.md); 0: the paper's energy, f");
 DEFINE_int32(cnn_steps, 100, "SGD steps");
 DEFINE_int32(cnn_validation_interval, 5, "validate after every n steps");
 DEFINE_int32(cnn_rate_cycle_steps, 5,
@@ -227,9 +231,13 @@ int Run() {
   CnnInputEncoding encoding;
   encoding.depth_clip_diameters = FLAGS_cnn_depth_clip_diameters;
   network->SetInputEncoding(encoding);
+  network->SetBrachmannWeight(FLAGS_cnn_brachmann_weight);
   LOG(INFO) << "network: " << architecture.ToString() << ", "
             << network->num_parameters() << " parameters, "
-            << encoding.ToString();
+            << encoding.ToString() << ", energy "
+            << (FLAGS_cnn_brachmann_weight > 0.0
+                    ? std::to_string(FLAGS_cnn_brachmann_weight) + " E_B + f"
+                    : std::string("f (the paper's)"));
   // The chance baseline: the same network before any step.
   network->Save(out + "cnn_initial_weights.pscnn");
 
@@ -241,10 +249,16 @@ int Run() {
 
   std::vector<TrainingExample> examples;
   for (const StoredInstance& image : train_images) {
-    examples.push_back(
-        {image.truth, [&energy, &image](const std::vector<Pose>& poses) {
-           return energy.MakeInput(image.observation, poses);
-         }});
+    TrainingExample& example = examples.emplace_back();
+    example.ground_truth = image.truth;
+    example.make_input = [&energy, &image](const std::vector<Pose>& poses) {
+      return energy.MakeInput(image.observation, poses);
+    };
+    if (FLAGS_cnn_brachmann_weight > 0.0) {
+      example.fixed_energy = [&energy, &image](const std::vector<Pose>& poses) {
+        return energy.BrachmannTerm(image.observation, poses);
+      };
+    }
   }
   int failed_inferences = 0;
   // Sec. 3.4: the chain starts at the inference result with the current

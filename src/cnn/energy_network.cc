@@ -194,6 +194,11 @@ void EnergyNetwork::SetInputEncoding(const CnnInputEncoding& encoding) {
   impl_->header.input_encoding = encoding;
 }
 
+void EnergyNetwork::SetBrachmannWeight(double weight) {
+  ValidateBrachmannWeight(weight);
+  impl_->header.brachmann_weight = weight;
+}
+
 const std::vector<std::string>& EnergyNetwork::LayerNames() {
   static const std::vector<std::string> names = {"C1", "C2", "C3", "C4",
                                                  "F1", "F2", "F3"};

@@ -17,8 +17,9 @@ namespace {
 
 constexpr char kMagic[8] = {'P', 'S', 'C', 'N', 'N', 'W', 'T', 'S'};
 constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
-constexpr uint32_t kVersion = 2;
+constexpr uint32_t kVersion = 3;
 constexpr uint32_t kFirstVersionWithEncoding = 2;
+constexpr uint32_t kFirstVersionWithBrachmannWeight = 3;
 constexpr uint32_t kMaxConfigBytes = 1u << 20;
 
 template <typename T>
@@ -36,6 +37,13 @@ T Get(std::istream& in, const std::string& name, const char* what) {
 }
 
 }  // namespace
+
+void ValidateBrachmannWeight(double weight) {
+  if (!(weight >= 0.0) || !std::isfinite(weight)) {
+    throw Error("brachmann_weight " + std::to_string(weight) +
+                " must be finite and >= 0 (0: the paper's energy)");
+  }
+}
 
 void CnnInputEncoding::Validate() const {
   if (!(depth_clip_diameters >= 0.0) || !std::isfinite(depth_clip_diameters)) {
@@ -55,6 +63,7 @@ void WriteWeights(std::ostream& out, const WeightsBlock& block) {
   const CnnArchitecture& a = block.header.architecture;
   a.Validate();
   block.header.input_encoding.Validate();
+  ValidateBrachmannWeight(block.header.brachmann_weight);
   if (static_cast<int64_t>(block.parameters.size()) != a.NumParameters()) {
     throw Error("WriteWeights: " + std::to_string(block.parameters.size()) +
                 " values for an architecture of " +
@@ -67,6 +76,7 @@ void WriteWeights(std::ostream& out, const WeightsBlock& block) {
     Put(out, v);
   }
   Put(out, block.header.input_encoding.depth_clip_diameters);
+  Put(out, block.header.brachmann_weight);
   Put(out, block.header.seed);
   Put(out, static_cast<uint32_t>(block.header.training_config.size()));
   out.write(block.header.training_config.data(),
@@ -104,6 +114,14 @@ WeightsBlock ReadWeights(std::istream& in, const std::string& name) {
         Get<double>(in, name, "input encoding");
     try {
       block.header.input_encoding.Validate();
+    } catch (const Error& error) {
+      throw Error(name + ": " + error.what());
+    }
+  }
+  if (version >= kFirstVersionWithBrachmannWeight) {
+    block.header.brachmann_weight = Get<double>(in, name, "brachmann weight");
+    try {
+      ValidateBrachmannWeight(block.header.brachmann_weight);
     } catch (const Error& error) {
       throw Error(name + ": " + error.what());
     }

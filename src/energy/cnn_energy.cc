@@ -164,7 +164,29 @@ std::vector<double> CnnEnergy::EvaluateBatch(const Observation& observation,
                                              const std::vector<Pose>& poses) {
   if (poses.empty()) return {};
   cost_.evaluations += static_cast<int64_t>(poses.size());
-  return network_->Forward(MakeInput(observation, poses));
+  std::vector<double> energies =
+      network_->Forward(MakeInput(observation, poses));
+  if (network_->header().brachmann_weight > 0.0) {
+    const std::vector<double> fixed = BrachmannTerm(observation, poses);
+    for (size_t k = 0; k < poses.size(); ++k) energies[k] += fixed[k];
+  }
+  return energies;
+}
+
+std::vector<double> CnnEnergy::BrachmannTerm(const Observation& observation,
+                                             const std::vector<Pose>& poses) {
+  const double alpha = network_->header().brachmann_weight;
+  std::vector<double> terms(poses.size(), 0.0);
+  if (alpha == 0.0) return terms;
+  if (!brachmann_) {
+    brachmann_ = std::make_unique<BrachmannEnergy>(config_.brachmann);
+  }
+  const int64_t renders = brachmann_->cost().renders;
+  for (size_t k = 0; k < poses.size(); ++k) {
+    terms[k] = alpha * brachmann_->Evaluate(observation, poses[k]);
+  }
+  cost_.renders += brachmann_->cost().renders - renders;
+  return terms;
 }
 
 }  // namespace posesynth

@@ -85,9 +85,12 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
 TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   const TrainingExample& training = examples_.at(example);
   const Pose start = initializer_(example, rng);
+  auto fixed = [&training](const Pose& pose) {
+    return training.fixed_energy ? training.fixed_energy({pose})[0] : 0.0;
+  };
   const MetropolisChain chain = sampler_.Run(
       [&](const Pose& pose) {
-        return network_.Forward(training.make_input({pose}))[0];
+        return network_.Forward(training.make_input({pose}))[0] + fixed(pose);
       },
       start, rng);
   std::vector<Pose> positives = {training.ground_truth};
@@ -108,7 +111,7 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   row.step_norm = config_.step_rule == StepRule::kSgd
                       ? network_.SgdStep(row.learning_rate)
                       : network_.LayerNormalizedStep(row.learning_rate);
-  row.energy_ground_truth = energies[0];
+  row.energy_ground_truth = energies[0] + fixed(batch.poses[0]);
   row.mean_sample_energy =
       std::accumulate(chain.energies.begin(), chain.energies.end(), 0.0) /
       chain.energies.size();

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
@@ -414,16 +415,40 @@ TEST_F(EnergyNetworkTest, VersionOneFilesLoadWithMillimetreDepth) {
   network.SetInputEncoding(CnnInputEncoding{1.0});
   const std::string path = TempPath("v2.pscnn");
   network.Save(path);
-  // Version 1: the same bytes without the encoding's double after the
-  // eight architecture fields (offset 12 + 32).
+  // Version 1: the same bytes without the encoding's and the Brachmann
+  // weight's doubles after the eight architecture fields (offset 12 + 32).
   std::vector<char> bytes = ReadBytes(path);
-  bytes.erase(bytes.begin() + 44, bytes.begin() + 52);
+  bytes.erase(bytes.begin() + 44, bytes.begin() + 60);
   bytes[8] = 1;
   WriteBytes(path, bytes);
   const EnergyNetwork loaded = EnergyNetwork::Load(path);
   EXPECT_TRUE(loaded.header().input_encoding.depth_in_millimetres());
   EXPECT_EQ(loaded.Parameters(), network.Parameters());
   std::remove(path.c_str());
+}
+
+TEST_F(EnergyNetworkTest, VersionTwoFilesLoadAsThePapersEnergy) {
+  Rng rng(19);
+  EnergyNetwork network(TinyArchitecture(), rng);
+  network.SetInputEncoding(CnnInputEncoding{1.0});
+  network.SetBrachmannWeight(40.0);
+  const std::string path = TempPath("v3.pscnn");
+  network.Save(path);
+  EXPECT_EQ(EnergyNetwork::Load(path).header().brachmann_weight, 40.0);
+  // Version 2: no Brachmann weight after the encoding (offset 52).
+  std::vector<char> bytes = ReadBytes(path);
+  bytes.erase(bytes.begin() + 52, bytes.begin() + 60);
+  bytes[8] = 2;
+  WriteBytes(path, bytes);
+  const EnergyNetwork loaded = EnergyNetwork::Load(path);
+  EXPECT_EQ(loaded.header().brachmann_weight, 0.0);
+  EXPECT_EQ(loaded.header().input_encoding.depth_clip_diameters, 1.0);
+  EXPECT_EQ(loaded.Parameters(), network.Parameters());
+  std::remove(path.c_str());
+  EXPECT_THROW(network.SetBrachmannWeight(-1.0), Error);
+  EXPECT_THROW(
+      network.SetBrachmannWeight(std::numeric_limits<double>::infinity()),
+      Error);
 }
 
 TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
@@ -457,6 +482,12 @@ TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
   std::memcpy(negative_clip.data() + 44, &clip, sizeof(clip));
   WriteBytes(bad, negative_clip);
   ExpectLoadFailsNamingFile(bad, "depth_clip_diameters");
+
+  std::vector<char> negative_alpha = bytes;
+  const double alpha = -2.0;
+  std::memcpy(negative_alpha.data() + 52, &alpha, sizeof(alpha));
+  WriteBytes(bad, negative_alpha);
+  ExpectLoadFailsNamingFile(bad, "brachmann_weight");
 
   // Truncated inside the header, inside the parameters and before the end.
   for (size_t keep : {size_t{20}, bytes.size() / 2, bytes.size() - 2}) {

@@ -23,12 +23,13 @@ TEST(WeightsFileTest, RefusesMoreParametersThanTheFileHolds) {
   a.conv1 = a.conv2 = CnnArchitecture::kMaxWidth;
   std::stringstream file;
   file.write("PSCNNWTS", 8);
-  Put(file, uint32_t{2});
+  Put(file, uint32_t{3});
   for (int32_t v : {a.input_channels, a.input_size_px, a.conv1, a.conv2,
                     a.conv3, a.conv4, a.fc1, a.fc2}) {
     Put(file, v);
   }
   Put(file, 0.0);          // depth_clip_diameters
+  Put(file, 0.0);          // brachmann_weight
   Put(file, uint64_t{1});  // seed
   Put(file, uint32_t{0});  // training config length
   Put(file, static_cast<uint64_t>(a.NumParameters()));

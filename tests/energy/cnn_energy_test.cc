@@ -1,8 +1,10 @@
 #include "posesynth/energy/cnn_energy.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "posesynth/cnn/torch_runtime.h"
@@ -49,6 +51,21 @@ CnnArchitecture TinyArchitecture() {
 // combined probability 0.25; tree 0 (p = 0.3) predicts (5, 0, 0) mm
 // everywhere, tree 1 (p = 0.6) predicts (0, 0, 0) mm except from column 85
 // on, where it holds no coordinate.
+// A copy of the network whose weights file says brachmann_weight alpha
+// (written and read back, as posesynth_train_cnn and posesynth_estimate do).
+std::shared_ptr<EnergyNetwork> ResidualCopy(const EnergyNetwork& network,
+                                            double alpha) {
+  const std::string path =
+      ::testing::TempDir() + "/residual_" + std::to_string(getpid()) + ".pscnn";
+  network.Save(path);
+  EnergyNetwork copy = EnergyNetwork::Load(path);
+  copy.SetBrachmannWeight(alpha);
+  copy.Save(path);
+  auto loaded = std::make_shared<EnergyNetwork>(EnergyNetwork::Load(path));
+  std::remove(path.c_str());
+  return loaded;
+}
+
 class CnnEnergyTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
@@ -171,6 +188,40 @@ TEST_F(CnnEnergyTest, BatchedEqualsSingleEvaluation) {
   }
   EXPECT_NE(batched[0], batched[4]);
   EXPECT_EQ(energy.cost().evaluations, 10);
+}
+
+// posesynth's residual energy: weights with brachmann_weight alpha give
+// alpha E_B + f, with E_B Brachmann's energy of the config; alpha 0 (the
+// paper's) renders for the network alone.
+TEST_F(CnnEnergyTest, ResidualWeightsAddBrachmannsEnergy) {
+  std::vector<Pose> poses;
+  for (int k = 0; k < 4; ++k) {
+    poses.emplace_back(Eigen::Matrix3d::Identity(),
+                       Eigen::Vector3d(6.0 * k, 2.0 * k, 600 + 15 * k));
+  }
+  CnnEnergyConfig config;
+  config.brachmann.depth_threshold_mm = 30.0;
+  CnnEnergy paper(network_, config);
+  const std::vector<double> f = paper.EvaluateBatch(observation_, poses);
+  EXPECT_EQ(paper.BrachmannTerm(observation_, poses),
+            std::vector<double>(poses.size(), 0.0));
+  EXPECT_EQ(paper.cost().renders, static_cast<int64_t>(poses.size()));
+
+  const auto residual_network = ResidualCopy(*network_, 2.5);
+  ASSERT_EQ(residual_network->header().brachmann_weight, 2.5);
+  EXPECT_EQ(residual_network->Parameters(), network_->Parameters());
+  CnnEnergy residual(residual_network, config);
+  BrachmannEnergy brachmann(config.brachmann);
+  const std::vector<double> e = residual.EvaluateBatch(observation_, poses);
+  ASSERT_EQ(e.size(), poses.size());
+  for (size_t k = 0; k < poses.size(); ++k) {
+    const double e_b = brachmann.Evaluate(observation_, poses[k]);
+    EXPECT_GT(e_b, 0.0);
+    EXPECT_NEAR(e[k], f[k] + 2.5 * e_b, 1e-6 * (1 + std::abs(e[k])));
+  }
+  // One network render and one Brachmann render per pose.
+  EXPECT_EQ(residual.cost().renders, 2 * static_cast<int64_t>(poses.size()));
+  EXPECT_EQ(residual.cost().evaluations, static_cast<int64_t>(poses.size()));
 }
 
 TEST_F(CnnEnergyTest, RefusesMismatchedObservationAndNetwork) {

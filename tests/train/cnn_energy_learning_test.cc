@@ -142,11 +142,11 @@ Learning TrainAndRank(const LearningSetup& setup) {
   learning.before = Rank(energy, held_out);
   std::vector<TrainingExample> examples;
   for (LabelledFrame& labelled : training) {
-    examples.push_back({labelled.frame.truth,
-                        [&energy, &labelled](const std::vector<Pose>& poses) {
-                          return energy.MakeInput(labelled.frame.observation(),
-                                                  poses);
-                        }});
+    TrainingExample& example = examples.emplace_back();
+    example.ground_truth = labelled.frame.truth;
+    example.make_input = [&energy, &labelled](const std::vector<Pose>& poses) {
+      return energy.MakeInput(labelled.frame.observation(), poses);
+    };
   }
   // The chain starts where "inference" with the current weights ends: the
   // lowest energy among the frame's candidates.

@@ -310,6 +310,52 @@ TEST_F(MaximumLikelihoodTrainerTest, TrainingStepsSeparateTruthFromSamples) {
   EXPECT_EQ(Accuracy(network, examples), best);
 }
 
+// posesynth's residual energy: the chain samples f + the fixed energy, and
+// the log reports E(H_gt) with it. A fixed energy that forbids every move
+// (1e9 per mm away from the truth) leaves each chain where it started.
+TEST_F(MaximumLikelihoodTrainerTest, TheFixedEnergyIsPartOfTheSampledEnergy) {
+  Rng rng(4);
+  EnergyNetwork network(TinyArchitecture(), rng);
+  std::vector<TrainingExample> examples = ToyExamples(2, 17);
+  MaximumLikelihoodTrainer free_trainer(
+      ToyConfig("", 2), network, examples,
+      [&](int i, Rng&) { return examples[i].ground_truth; },
+      [] {
+        return Validation{0.0, 1};
+      });
+  Rng free_rng(8);
+  EXPECT_GT(free_trainer.Step(0, 0, free_rng).acceptance_rate, 0.0);
+
+  for (TrainingExample& example : examples) {
+    const Pose truth = example.ground_truth;
+    example.fixed_energy = [truth](const std::vector<Pose>& poses) {
+      std::vector<double> e;
+      for (const Pose& pose : poses) {
+        e.push_back(
+            5.0 +
+            1e9 * (pose.translation_mm() - truth.translation_mm()).norm());
+      }
+      return e;
+    };
+  }
+  const double f_truth =
+      network.Forward(examples[1].make_input({examples[1].ground_truth}))[0];
+  MaximumLikelihoodTrainer fixed_trainer(
+      ToyConfig("", 2), network, examples,
+      [&](int i, Rng&) { return examples[i].ground_truth; },
+      [] {
+        return Validation{0.0, 1};
+      });
+  Rng fixed_rng(8);
+  const TrainingLogRow row = fixed_trainer.Step(0, 1, fixed_rng);
+  EXPECT_EQ(row.acceptance_rate, 0.0);
+  // float32 network passes: equal to a few ulp.
+  EXPECT_NEAR(row.energy_ground_truth, f_truth + 5.0,
+              1e-6 * std::abs(f_truth + 5.0));
+  EXPECT_NEAR(row.mean_sample_energy, row.energy_ground_truth,
+              1e-5 * std::abs(row.energy_ground_truth));
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, ResumedRunEqualsUninterruptedRun) {
   const std::vector<TrainingExample> examples = ToyExamples(3, 21);
   auto run = [&](const std::string& checkpoint, int first_steps) {

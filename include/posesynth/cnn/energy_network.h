@@ -46,6 +46,10 @@ class EnergyNetwork {
   void SetHeader(const std::string& training_config, uint64_t seed);
   // The inputs these weights expect (recorded in the file by Save).
   void SetInputEncoding(const CnnInputEncoding& encoding);
+  // The weight of Brachmann's energy in the residual energy these weights
+  // complete (WeightsHeader::brachmann_weight; recorded by Save). Throws
+  // posesynth::Error on a negative or non-finite weight.
+  void SetBrachmannWeight(double weight);
 
   // The seven layers' names, C1 C2 C3 C4 F1 F2 F3, in Parameters() order.
   static const std::vector<std::string>& LayerNames();

@@ -34,26 +34,36 @@ struct CnnInputEncoding {
 struct WeightsHeader {
   CnnArchitecture architecture;
   CnnInputEncoding input_encoding;  // the inputs the weights were trained on
-  std::string training_config;      // free text, e.g. the trainer's flags
-  uint64_t seed = 0;                // the seed of the run that made them
+  // posesynth's residual energy (docs/cnn_energy.md): the network learns a
+  // correction to Brachmann's energy E_B (BrachmannEnergy),
+  //   E(H) = brachmann_weight E_B(H) + f(x, r(H); theta),
+  // so that a network whose output is flat leaves Brachmann's ranking. 0:
+  // the paper's energy, f alone.
+  double brachmann_weight = 0.0;
+  std::string training_config;  // free text, e.g. the trainer's flags
+  uint64_t seed = 0;            // the seed of the run that made them
 };
 
 // The energy network's weights on disk (little-endian binary):
-//   "PSCNNWTS" (8 bytes), uint32 version (2),
+//   "PSCNNWTS" (8 bytes), uint32 version (3),
 //   int32 x 8: input_channels input_size_px conv1 conv2 conv3 conv4 fc1 fc2,
 //   double depth_clip_diameters (the input encoding; absent in version 1,
 //   whose files load with the paper's millimetres),
+//   double brachmann_weight (absent before version 3: 0, the paper's),
 //   uint64 seed, uint32 n + n bytes of training_config,
 //   uint64 count (= architecture.NumParameters()), count float32 values in
 //   EnergyNetwork::Parameters() order, "PSEND" (5 bytes).
 // Reading refuses, with a posesynth::Error naming `name` and the problem,
 // a wrong magic or version, an invalid architecture or input encoding, a
-// count that does not
-// match it, a truncated block and a missing end mark.
+// negative or non-finite brachmann_weight, a count that does not match the
+// architecture, a truncated block and a missing end mark.
 struct WeightsBlock {
   WeightsHeader header;
   std::vector<float> parameters;
 };
+
+// Throws posesynth::Error unless weight is finite and >= 0.
+void ValidateBrachmannWeight(double weight);
 
 void WriteWeights(std::ostream& out, const WeightsBlock& block);
 WeightsBlock ReadWeights(std::istream& in, const std::string& name);

@@ -6,6 +6,7 @@
 
 #include "posesynth/cnn/cnn_input.h"
 #include "posesynth/cnn/energy_network.h"
+#include "posesynth/energy/brachmann_energy.h"
 #include "posesynth/energy/energy.h"
 #include "posesynth/energy/object_renderer.h"
 
@@ -14,6 +15,9 @@ namespace posesynth {
 struct CnnEnergyConfig {
   std::string weights_path;   // for MakeEnergy("cnn", ...)
   int max_triangles = 10000;  // the rendered mesh is decimated to this
+  // Brachmann's energy in the residual energy, for weights whose header
+  // gives it a weight (WeightsHeader::brachmann_weight > 0).
+  BrachmannEnergyConfig brachmann;
 };
 
 // The learned energy of Krull et al. 2015, Sec. 3.3, E(H, x) = f(x, r(H);
@@ -39,6 +43,11 @@ struct CnnEnergyConfig {
 //                      where nothing is rendered
 // A pose with an empty window (behind the camera) gets all channels of an
 // empty rendering: only the observation channels carry information.
+//
+// Weights of posesynth's residual energy (WeightsHeader::brachmann_weight
+// alpha > 0) complete Brachmann's energy instead of replacing it,
+//   E(H) = alpha E_B(H) + f(x, r(H); theta),
+// with E_B the BrachmannEnergy of config.brachmann.
 class CnnEnergy : public Energy {
  public:
   // The network is shared (Forward is const; training updates it between
@@ -56,6 +65,12 @@ class CnnEnergy : public Energy {
   // observation's images do not match its camera.
   CnnInput MakeInput(const Observation& observation,
                      const std::vector<Pose>& poses);
+
+  // alpha E_B(H) of each pose (one Brachmann render each): the part of the
+  // residual energy that training leaves fixed; zeros for the paper's
+  // energy (alpha = 0), without rendering.
+  std::vector<double> BrachmannTerm(const Observation& observation,
+                                    const std::vector<Pose>& poses);
 
   // The window of pose H, sampled at the network's input size.
   RenderWindow Window(const Observation& observation, const Pose& pose) const;
@@ -75,6 +90,7 @@ class CnnEnergy : public Energy {
   CnnEnergyConfig config_;
   int size_px_;
   ObjectRenderer renderer_;
+  std::unique_ptr<BrachmannEnergy> brachmann_;  // made on first use
 };
 
 }  // namespace posesynth

@@ -13,7 +13,9 @@ namespace posesynth {
 // What any energy the factory makes may need. Each energy reads its part.
 struct EnergyFactoryConfig {
   BrachmannEnergyConfig brachmann;
-  CnnEnergyConfig cnn;  // cnn.weights_path: file of posesynth_train_cnn
+  // cnn.weights_path: file of posesynth_train_cnn; cnn.brachmann: E_B of a
+  // residual energy (usually the same as `brachmann`).
+  CnnEnergyConfig cnn;
 };
 
 // The energies by name: "brachmann" (BrachmannEnergy), "cnn" (CnnEnergy

@@ -20,6 +20,12 @@ namespace posesynth {
 struct TrainingExample {
   Pose ground_truth;
   std::function<CnnInput(const std::vector<Pose>&)> make_input;
+  // The part of the energy that training leaves fixed, per pose, added to
+  // the network's output wherever the trainer evaluates E (the chain, the
+  // logged energies): alpha E_B of posesynth's residual energy
+  // (CnnEnergy::BrachmannTerm). Empty: none (the paper's energy). It adds
+  // nothing to the gradient, whose every term is d f / d theta.
+  std::function<std::vector<double>(const std::vector<Pose>&)> fixed_energy;
 };
 
 // A weighted set of poses whose weighted energy sum has the gradient of the
