@@ -87,7 +87,8 @@ if(POSESYNTH_HAS_X86_64_V2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_options(posesynth_forest PRIVATE -march=x86-64-v2)
 endif()
 posesynth_module(cnn PUBLIC posesynth_core PRIVATE ${TORCH_LIBRARIES})
-posesynth_module(energy PUBLIC posesynth_forest posesynth_render posesynth_cnn)
+posesynth_module(energy PUBLIC posesynth_forest posesynth_render posesynth_cnn
+                 posesynth_eval)
 posesynth_module(estimate PUBLIC posesynth_energy PRIVATE OpenMP::OpenMP_CXX)
 posesynth_module(train PUBLIC posesynth_estimate posesynth_eval posesynth_cnn)
 

@@ -27,7 +27,9 @@ DEFINE_int32(inlier_max_steps, 100, "re-estimations per hypothesis");
 DEFINE_int32(inlier_min_inliers, 3, "stop below this many inliers");
 DEFINE_int32(inlier_window_px, 200, "mask window for the inlier search, px");
 // Energy.
-DEFINE_string(energy, "brachmann", "energy (brachmann, cnn)");
+DEFINE_string(energy, "brachmann",
+              "energy (brachmann, cnn; posesynth_estimate also takes oracle: "
+              "the truth's error, a diagnostic of the search's ceiling)");
 DEFINE_double(brachmann_depth_weight, 1.0, "lambda_depth");
 DEFINE_double(brachmann_coordinate_weight, 1.0, "lambda_coord");
 DEFINE_double(brachmann_probability_weight, 1.0, "lambda_obj");

@@ -6,7 +6,7 @@
 // E(ground truth) < E(estimate) (failures of the optimiser) and the rest
 // (failures of the energy).
 //
-//   posesynth_ablate --ablate_dataset=/tmp/lmo_synth --ablate_forest=f.bin
+//   posesynth_ablate --dataset=/tmp/lmo_synth --forest=f.bin
 //       --energy=brachmann --ablate_output=/tmp/ablation   (one line)
 // writes /tmp/ablation.csv, /tmp/ablation.json and /tmp/ablation_instances.csv.
 
@@ -24,8 +24,10 @@
 #include <vector>
 
 #include "app_flags.h"
+#include "dataset_flags.h"
 #include "estimate_flags.h"
 #include "forest_flags.h"
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/parallel_for.h"
 #include "posesynth/core/progress_bar.h"
@@ -38,16 +40,9 @@
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
 
-DEFINE_string(ablate_dataset, "", "BOP dataset root (required)");
-DEFINE_string(ablate_split, "test", "split to estimate on");
-DEFINE_string(ablate_objects, "",
-              "comma-separated object ids; empty: all of models_info.json");
-DEFINE_string(ablate_forest, "", "trained forest file (required)");
 DEFINE_string(ablate_schemes, "",
               "comma-separated refinement schemes; empty: every scheme");
 DEFINE_int32(ablate_max_instances, 0, "instances used (0: all)");
-DEFINE_uint64(ablate_seed, 1, "seed of hypotheses and schemes");
-DEFINE_int32(ablate_threads, 1, "worker threads (one energy each)");
 DEFINE_string(ablate_output, "",
               "prefix of the .csv, .json and _instances.csv outputs; empty: "
               "print only");
@@ -63,22 +58,12 @@ struct Instance {
   int obj_id = 0;
 };
 
-void WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  if (!out) throw Error(path + ": cannot write");
-}
-
 int Run() {
-  if (FLAGS_ablate_dataset.empty()) throw Error("--ablate_dataset is required");
-  if (FLAGS_ablate_forest.empty()) throw Error("--ablate_forest is required");
-  if (FLAGS_ablate_threads < 1) throw Error("--ablate_threads must be >= 1");
-  const BopDataset dataset(FLAGS_ablate_dataset);
-  std::vector<int> obj_ids =
-      ParseIdList("ablate_objects", FLAGS_ablate_objects);
-  if (obj_ids.empty())
-    for (const auto& [obj_id, info] : dataset.models_info())
-      obj_ids.push_back(obj_id);
+  if (FLAGS_dataset.empty()) throw Error("--dataset is required");
+  if (FLAGS_forest.empty()) throw Error("--forest is required");
+  if (FLAGS_threads < 1) throw Error("--threads must be >= 1");
+  const BopDataset dataset(FLAGS_dataset);
+  std::vector<int> obj_ids = ParseIdList("objects", FLAGS_objects);
   std::vector<std::string> schemes = SplitList(FLAGS_ablate_schemes);
   if (schemes.empty()) schemes = RefinementSchemeNames();
   const RefinementConfig refinement = EstimatorConfigFromFlags().refinement;
@@ -87,11 +72,16 @@ int Run() {
   MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
   SearchEnergyFromFlags();
 
-  LOG(INFO) << "posesynth_ablate: seed " << FLAGS_ablate_seed << ", energy "
+  LOG(INFO) << "posesynth_ablate: seed " << FLAGS_seed << ", energy "
             << FLAGS_energy << "\n"
             << gflags::CommandlineFlagsIntoString();
 
-  const Forest forest = LoadForestWithFlags(FLAGS_ablate_forest);
+  const Forest forest = LoadForestWithFlags(FLAGS_forest);
+  if (obj_ids.empty()) {
+    for (const ForestObject& object : forest.objects()) {
+      obj_ids.push_back(object.obj_id);
+    }
+  }
   std::map<int, ObjectModel> models, eval_models;
   std::map<int, std::unique_ptr<PoseErrors>> errors;
   for (const int obj_id : obj_ids) {
@@ -103,10 +93,9 @@ int Run() {
   // The instances, grouped by frame (the forest runs once per frame).
   std::vector<std::vector<Instance>> frames;
   int num_instances = 0;
-  for (const int scene_id : dataset.SceneIds(FLAGS_ablate_split)) {
-    for (const int im_id : dataset.ImageIds(FLAGS_ablate_split, scene_id)) {
-      const Frame frame =
-          dataset.LoadFrame(FLAGS_ablate_split, scene_id, im_id);
+  for (const int scene_id : dataset.SceneIds(FLAGS_split)) {
+    for (const int im_id : dataset.ImageIds(FLAGS_split, scene_id)) {
+      const Frame frame = dataset.LoadFrame(FLAGS_split, scene_id, im_id);
       std::vector<Instance> instances;
       for (int k = 0; k < static_cast<int>(frame.gt.size()); ++k) {
         const int obj_id = frame.gt[k].obj_id;
@@ -138,8 +127,7 @@ int Run() {
     std::vector<std::unique_ptr<RefinementScheme>> schemes;
   };
   ParallelFor(
-      static_cast<int64_t>(frames.size()), FLAGS_ablate_threads,
-      [&]() -> ItemWorker {
+      static_cast<int64_t>(frames.size()), FLAGS_threads, [&]() -> ItemWorker {
         auto state = std::make_shared<ThreadState>();
         state->energy = MakeEnergy(FLAGS_energy, EnergyConfigFromFlags());
         PoseEstimatorConfig config = EstimatorConfigFromFlags();
@@ -157,7 +145,7 @@ int Run() {
               state->schemes;
           const Instance& head = frames[f].front();
           const Frame frame =
-              dataset.LoadFrame(FLAGS_ablate_split, head.scene_id, head.im_id);
+              dataset.LoadFrame(FLAGS_split, head.scene_id, head.im_id);
           const ForestPrediction prediction =
               forest.Predict(frame.rgb, frame.depth_mm, 1);
           for (size_t k = 0; k < frames[f].size(); ++k) {
@@ -175,7 +163,7 @@ int Run() {
                 (static_cast<uint64_t>(instance.scene_id) << 40) |
                 (static_cast<uint64_t>(instance.im_id) << 8) |
                 static_cast<uint64_t>(instance.gt_index);
-            Rng hypothesis_rng = Rng(FLAGS_ablate_seed).Fork(2 * key);
+            Rng hypothesis_rng = Rng(FLAGS_seed).Fork(2 * key);
             EstimateStats hypothesis_stats;
             const std::vector<ScoredPose> hypotheses =
                 estimator.ScoredHypotheses(observation, hypothesis_rng,
@@ -192,7 +180,7 @@ int Run() {
                 record.estimate_energy =
                     energy->Evaluate(observation, estimate);
               } else {
-                Rng scheme_rng = Rng(FLAGS_ablate_seed).Fork(2 * key + 1);
+                Rng scheme_rng = Rng(FLAGS_seed).Fork(2 * key + 1);
                 const ScoredPose refined =
                     estimator.Refine(observation, hypotheses,
                                      *scheme_objects[s], scheme_rng, &stats);
@@ -222,8 +210,8 @@ int Run() {
   std::printf("\n%d instances, %zu frames, energy %s\n%s", num_instances,
               frames.size(), FLAGS_energy.c_str(), AblationTable(rows).c_str());
   if (!FLAGS_ablate_output.empty()) {
-    WriteFile(FLAGS_ablate_output + ".csv", AblationCsv(rows));
-    WriteFile(FLAGS_ablate_output + ".json", AblationJson(rows));
+    WriteFileAtomically(FLAGS_ablate_output + ".csv", AblationCsv(rows));
+    WriteFileAtomically(FLAGS_ablate_output + ".json", AblationJson(rows));
     std::ostringstream instances;
     instances << "scheme,obj_id,correct,rotation_error_deg,translation_error_"
                  "mm,seconds,energy_evaluations,estimate_energy,truth_"
@@ -235,7 +223,8 @@ int Run() {
                 << r.seconds << "," << r.energy_evaluations << ","
                 << r.estimate_energy << "," << r.truth_energy << "\n";
     }
-    WriteFile(FLAGS_ablate_output + "_instances.csv", instances.str());
+    WriteFileAtomically(FLAGS_ablate_output + "_instances.csv",
+                        instances.str());
     LOG(INFO) << "wrote " << FLAGS_ablate_output << ".csv, "
               << FLAGS_ablate_output << ".json, " << FLAGS_ablate_output
               << "_instances.csv";

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "app_flags.h"
+#include "dataset_flags.h"
 #include "estimate_flags.h"
 #include "forest_flags.h"
 #include "posesynth/cnn/torch_runtime.h"
@@ -35,6 +36,8 @@
 #include "posesynth/core/parallel_for.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/rng.h"
+#include "posesynth/energy/oracle_energy.h"
+#include "posesynth/eval/evaluation.h"
 #include "posesynth/eval/evaluation_summary.h"
 #include "posesynth/eval/overlay.h"
 #include "posesynth/eval/pose_errors.h"
@@ -44,17 +47,10 @@
 #include "posesynth/io/image_io.h"
 #include "posesynth/render/renderer.h"
 
-DEFINE_string(dataset, "", "BOP dataset root (required)");
-DEFINE_string(split, "test", "split of the dataset");
-DEFINE_string(objects, "",
-              "comma-separated object ids; empty: every object of the forest");
-DEFINE_string(forest, "", "forest file from posesynth_train_forest (required)");
 DEFINE_string(output, "results.csv",
               "BOP results CSV; its stage timings go to <output>.timing.csv");
 DEFINE_string(overlays, "",
               "directory for overlay PNGs (truth green, estimate blue)");
-DEFINE_int32(threads, 1, "frames estimated in parallel");
-DEFINE_uint64(seed, 1, "random seed; frame k uses Rng(seed).Fork(k)");
 DEFINE_int32(shard, 0, "this process's block of the frame list");
 DEFINE_int32(num_shards, 1, "blocks the frame list is split into");
 DEFINE_int32(max_frames, 0, "use only the first N frames (0: all)");
@@ -75,15 +71,6 @@ struct InstanceResult {
   PoseEstimate estimate;
   EstimateStats stats;
   double forest_s = 0.0;  // the frame's forest prediction
-  Pose truth;
-  double visib_fract = -1.0;  // from scene_gt_info, -1 when absent
-};
-
-// An instance without an estimate (no hypothesis): counted wrong.
-struct Failure {
-  int obj_id = 0;
-  double visib_fract = -1.0;
-  std::string why;
 };
 
 double Percentile(std::vector<double> values, double q) {
@@ -124,8 +111,17 @@ int Run() {
   for (int obj_id : obj_ids) models.emplace(obj_id, dataset.LoadModel(obj_id));
   const EnergyFactoryConfig energy_config = EnergyConfigFromFlags();
   const PoseEstimatorConfig estimator_config = EstimatorConfigFromFlags();
+  // --energy=oracle, a diagnostic: the truth's error as the energy
+  // (OracleEnergy), the ceiling of every energy on the same search.
+  const bool oracle = FLAGS_energy == "oracle";
+  std::map<int, PoseErrors> truth_errors;
+  if (oracle) {
+    for (int obj_id : obj_ids) {
+      truth_errors.emplace(obj_id, PoseErrors(dataset.LoadEvalModel(obj_id)));
+    }
+  }
   // Fail on bad settings before the long loop.
-  MakeEnergy(FLAGS_energy, energy_config);
+  if (!oracle) MakeEnergy(FLAGS_energy, energy_config);
   SearchEnergyFromFlags();
   MakeRefinementScheme(estimator_config.refinement_scheme,
                        estimator_config.refinement);
@@ -155,19 +151,27 @@ int Run() {
             << gflags::CommandlineFlagsIntoString();
 
   std::vector<std::vector<InstanceResult>> results(end - begin);
-  std::vector<Failure> failures;
+  // Why an instance has no estimate (no hypothesis; counted wrong).
+  std::vector<std::string> failures;
   std::mutex failures_mutex;
   ProgressBar progress(static_cast<int64_t>(end - begin), "estimating", "img");
   // Each thread's own energies, estimator and overlay renderer.
   struct ThreadState {
     std::unique_ptr<Energy> energy, search_energy;
+    OracleEnergy* oracle = nullptr;  // energy, for --energy=oracle
     std::unique_ptr<PoseEstimator> estimator;
     std::unique_ptr<Renderer> overlay_renderer;
     std::map<int, int> overlay_meshes;
   };
   ParallelFor(end - begin, FLAGS_threads, [&]() -> ItemWorker {
     auto state = std::make_shared<ThreadState>();
-    state->energy = MakeEnergy(FLAGS_energy, energy_config);
+    if (oracle) {
+      auto truth_energy = std::make_unique<OracleEnergy>();
+      state->oracle = truth_energy.get();
+      state->energy = std::move(truth_energy);
+    } else {
+      state->energy = MakeEnergy(FLAGS_energy, energy_config);
+    }
     state->search_energy = SearchEnergyFromFlags();
     state->estimator = std::make_unique<PoseEstimator>(
         estimator_config, *state->energy, state->search_energy.get());
@@ -203,9 +207,9 @@ int Run() {
         observation.model = &model;
         InstanceResult result;
         result.forest_s = forest_s;
-        result.truth = instance.pose;
-        if (g < frame.gt_info.size()) {
-          result.visib_fract = frame.gt_info[g].visib_fract;
+        if (state->oracle) {
+          state->oracle->SetTruth(&truth_errors.at(instance.obj_id),
+                                  instance.pose);
         }
         try {
           const EstimateResult estimate = estimator.Estimate(observation, rng);
@@ -214,10 +218,10 @@ int Run() {
           result.estimate.score = -estimate.estimate.energy;
         } catch (const Error& error) {
           std::lock_guard<std::mutex> lock(failures_mutex);
-          failures.push_back({instance.obj_id, result.visib_fract,
-                              "scene " + std::to_string(id.scene_id) +
-                                  " image " + std::to_string(id.im_id) + ": " +
-                                  error.what()});
+          failures.push_back("scene " + std::to_string(id.scene_id) +
+                             " image " + std::to_string(id.im_id) + " object " +
+                             std::to_string(instance.obj_id) + ": " +
+                             error.what());
           continue;
         }
         result.estimate.scene_id = id.scene_id;
@@ -287,8 +291,8 @@ int Run() {
 
   LOG(INFO) << estimates.size() << " estimates written to " << FLAGS_output
             << " (stage timings: " << FLAGS_output << ".timing.csv)";
-  for (const auto& failure : failures) {
-    LOG(WARNING) << "no estimate: " << failure.why;
+  for (const std::string& failure : failures) {
+    LOG(WARNING) << "no estimate: " << failure;
   }
   std::printf("%-26s %10s %10s\n", "per estimate", "median", "p90");
   auto row = [](const char* name, const std::vector<double>& v, double scale) {
@@ -304,46 +308,17 @@ int Run() {
 
   if (FLAGS_report_accuracy) {
     // Percent correct per object and per 10% occlusion bin (Krull et al.
-    // 2015, Sec. 4.1 and Fig. 5); an instance without estimate is wrong.
-    std::map<int, PoseErrors> errors;
-    for (int obj_id : obj_ids) {
-      errors.emplace(obj_id, PoseErrors(dataset.LoadEvalModel(obj_id)));
+    // 2015, Sec. 4.1 and Fig. 5) over this run's frames, as posesynth_eval
+    // reports it; an instance without estimate is wrong.
+    EvaluationOptions options;
+    options.split = FLAGS_split;
+    options.obj_ids = obj_ids;
+    for (size_t k = begin; k < end; ++k) {
+      options.images.insert({frames[k].scene_id, frames[k].im_id});
     }
-    std::map<int, std::pair<int, int>> per_object, per_bin;  // correct, all
-    for (const std::vector<InstanceResult>& frame_results : results) {
-      for (const InstanceResult& r : frame_results) {
-        const bool correct =
-            errors.at(r.estimate.obj_id).IsCorrect(r.estimate.pose, r.truth);
-        per_object[r.estimate.obj_id].first += correct;
-        per_object[r.estimate.obj_id].second += 1;
-        if (r.visib_fract >= 0) {
-          const int bin = OcclusionBin(r.visib_fract);  // as posesynth_eval
-          per_bin[bin].first += correct;
-          per_bin[bin].second += 1;
-        }
-      }
-    }
-    for (const Failure& failure : failures) {
-      per_object[failure.obj_id].second += 1;
-      if (failure.visib_fract >= 0) {
-        per_bin[OcclusionBin(failure.visib_fract)].second += 1;
-      }
-    }
-    int correct = 0, all = 0;
-    std::printf("\n%-10s %10s %10s\n", "object", "instances", "correct%");
-    for (const auto& [obj_id, counts] : per_object) {
-      std::printf("%-10d %10d %10.1f\n", obj_id, counts.second,
-                  100.0 * counts.first / std::max(1, counts.second));
-      correct += counts.first;
-      all += counts.second;
-    }
-    std::printf("%-10s %10d %10.1f\n", "all", all,
-                100.0 * correct / std::max(1, all));
-    std::printf("\n%-12s %10s %10s\n", "occlusion", "instances", "correct%");
-    for (const auto& [bin, counts] : per_bin) {
-      std::printf("%3d-%3d%%     %10d %10.1f\n", 10 * bin, 10 * bin + 10,
-                  counts.second, 100.0 * counts.first / counts.second);
-    }
+    const EvaluationSummary summary =
+        Summarize(EvaluatePoseEstimates(dataset, estimates, options));
+    std::printf("\n%s", FormatSummaryTable(summary).c_str());
   }
   return 0;
 }

@@ -102,7 +102,13 @@ Evaluation EvaluatePoseEstimates(const BopDataset& dataset,
   int num_images = 0;
   for (int scene_id : scene_ids) {
     scenes.push_back(ReadSceneTruth(dataset, options.split, scene_id));
-    num_images += static_cast<int>(scenes.back().gt.size());
+    SceneGroundTruth& gt = scenes.back().gt;
+    for (auto image = gt.begin(); image != gt.end();) {
+      const bool chosen = options.images.empty() ||
+                          options.images.count({scene_id, image->first}) != 0;
+      image = chosen ? std::next(image) : gt.erase(image);
+    }
+    num_images += static_cast<int>(gt.size());
   }
   const auto evaluated = [&options](int obj_id) {
     return options.obj_ids.empty() || Contains(options.obj_ids, obj_id);

@@ -84,9 +84,9 @@ class AblateAppTest : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(*dir_); }
 
   static std::string Flags() {
-    return "--ablate_dataset=" + *dir_ + "/dataset --ablate_forest=" + *dir_ +
+    return "--dataset=" + *dir_ + "/dataset --forest=" + *dir_ +
            "/forest.bin --energy=brachmann --num_hypotheses=64"
-           " --ablate_threads=2 --ablate_seed=7 --ceres_max_iterations=3"
+           " --threads=2 --seed=7 --ceres_max_iterations=3"
            " --ceres_max_energy_evaluations=40 --ceres_num_starts=2"
            " --anneal_num_chains=2 --anneal_steps=10";
   }

@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "../app_testing.h"
+#include "posesynth/eval/pose_errors.h"
+#include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_results.h"
 #include "tiny_estimation_testing.h"
 
@@ -91,6 +93,40 @@ TEST_F(EstimateAppTest, WritesRigidPosesAndAnOverlayPerFrame) {
     const cv::Mat overlay = cv::imread(overlays + "/" + name, cv::IMREAD_COLOR);
     ASSERT_FALSE(overlay.empty()) << name;
     EXPECT_EQ(overlay.size(), cv::Size(160, 120)) << name;
+  }
+}
+
+// --energy=oracle scores the same hypotheses (same seed) by the truth's
+// error: without refinement it chooses the hypothesis nearest the truth, so
+// no estimate of another energy is nearer; the summary counts them.
+TEST_F(EstimateAppTest, TheOracleChoosesTheHypothesisNearestTheTruth) {
+  const std::string flags = Flags() + " --refinement=none --threads=1";
+  const std::string log = *dir_ + "/oracle_log.txt";
+  ASSERT_EQ(RunApp(flags + " --output=" + *dir_ + "/brachmann.csv", log), 0)
+      << ReadText(log);
+  ASSERT_EQ(
+      RunApp(flags + " --energy=oracle --output=" + *dir_ + "/oracle.csv", log),
+      0)
+      << ReadText(log);
+  EXPECT_NE(ReadText(log).find("all instances"), std::string::npos)
+      << ReadText(log);
+  const std::vector<PoseEstimate> brachmann =
+      ReadBopResults(*dir_ + "/brachmann.csv");
+  const std::vector<PoseEstimate> oracle =
+      ReadBopResults(*dir_ + "/oracle.csv");
+  ASSERT_EQ(oracle.size(), brachmann.size());
+  ASSERT_FALSE(oracle.empty());
+  const BopDataset dataset(*dir_ + "/dataset");
+  const PoseErrors errors(dataset.LoadEvalModel(kObjId));
+  for (size_t k = 0; k < oracle.size(); ++k) {
+    ASSERT_EQ(oracle[k].im_id, brachmann[k].im_id);
+    const Pose truth =
+        dataset.LoadFrame("test", 0, oracle[k].im_id).gt.at(0).pose;
+    // The score is -E: minus the criterion error in diameters.
+    const double oracle_error = errors.CriterionErrorMm(oracle[k].pose, truth);
+    EXPECT_NEAR(-oracle[k].score, oracle_error / errors.diameter_mm(), 1e-6);
+    EXPECT_LE(oracle_error,
+              errors.CriterionErrorMm(brachmann[k].pose, truth) + 1e-6);
   }
 }
 

@@ -129,6 +129,42 @@ TEST(EvaluationTest, ResultsCsvRoundTripGivesTheSameEvaluation) {
   }
 }
 
+// One shard's images: the others are neither instances nor their
+// estimates counted (the estimates there are ignored, not unmatched).
+TEST(EvaluationTest, ChosenImagesAloneAreEvaluated) {
+  EvaluationOptions options;
+  options.obj_ids = kPerturbedObjects;
+  options.images = {{2, 8}, {2, 1071}};
+  const Evaluation evaluation = EvaluatePoseEstimates(
+      BopDataset(kLmoRoot), PerturbedLmoEstimates(), options);
+  const Evaluation all = EvaluatePerturbed();
+  ASSERT_EQ(evaluation.instances.size(), 8u);
+  size_t k = 0;
+  for (const InstanceEvaluation& instance : all.instances) {
+    if (instance.im_id == 499) continue;
+    EXPECT_EQ(evaluation.instances[k].im_id, instance.im_id);
+    EXPECT_EQ(evaluation.instances[k].obj_id, instance.obj_id);
+    EXPECT_EQ(evaluation.instances[k].correct, instance.correct);
+    ++k;
+  }
+  // Every estimate is matched to an instance, unmatched or ignored; those
+  // of image 499 are ignored.
+  const std::vector<PoseEstimate> estimates = PerturbedLmoEstimates();
+  int estimates_in_499 = 0;
+  for (const PoseEstimate& estimate : estimates) {
+    estimates_in_499 += estimate.im_id == 499;
+  }
+  EXPECT_GT(estimates_in_499, 0);
+  EXPECT_GE(evaluation.num_ignored_estimates, estimates_in_499);
+  int matched = 0;
+  for (const InstanceEvaluation& instance : evaluation.instances) {
+    matched += instance.has_estimate;
+  }
+  EXPECT_EQ(matched + evaluation.num_unmatched_estimates +
+                evaluation.num_ignored_estimates,
+            static_cast<int>(estimates.size()));
+}
+
 TEST(EvaluationTest, RejectsScenesAndObjectsTheDatasetLacks) {
   const BopDataset dataset(kLmoRoot);
   EvaluationOptions options;

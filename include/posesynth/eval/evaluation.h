@@ -1,6 +1,8 @@
 #pragma once
 
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "posesynth/eval/instance_matching.h"
@@ -15,6 +17,9 @@ struct EvaluationOptions {
   std::string split = "test";
   std::vector<int> obj_ids;    // empty: every object in the ground truth
   std::vector<int> scene_ids;  // empty: every scene of the split
+  // (scene_id, im_id) of the images evaluated within those scenes, e.g. one
+  // shard's; empty: every image.
+  std::set<std::pair<int, int>> images;
   double correct_fraction_of_diameter = kPaperCorrectFractionOfDiameter;
   bool show_progress = false;  // a ProgressBar over the images
 };

@@ -1,0 +1,17 @@
+#pragma once
+
+// The flags of the programs that estimate poses on a split of a BOP dataset
+// with a trained forest (posesynth_estimate, posesynth_ablate): one name
+// per concept, whichever program reads it.
+
+#include <gflags/gflags.h>
+
+DEFINE_string(dataset, "", "BOP dataset root (required)");
+DEFINE_string(split, "test", "split of the dataset");
+DEFINE_string(objects, "",
+              "comma-separated object ids; empty: every object of the forest");
+DEFINE_string(forest, "", "forest file from posesynth_train_forest (required)");
+DEFINE_int32(threads, 1, "frames estimated in parallel (one energy each)");
+DEFINE_uint64(seed, 1,
+              "random seed of the hypotheses and refinement (per frame or "
+              "instance a fork of Rng(seed), whatever the thread)");
