@@ -8,7 +8,9 @@
 #   3. train the CNN energy on object 15, validated on object 4
 #      (posesynth_train_cnn, maximum likelihood, Sec. 3.4);
 #   4. estimate the test poses with the same forest and hypotheses (two
-#      hypothesis seeds), with Brachmann's energy, the CNN at its initial
+#      hypothesis seeds), with Brachmann's energy, the oracle (the truth's
+#      error as the energy: the ceiling of every energy on this search, and
+#      among Brachmann's refined candidates), the CNN at its initial
 #      weights (the chance baseline), the trained CNN and the trained CNN
 #      with inlier+ceres refinement (posesynth_estimate), and evaluate each
 #      per object and by occlusion bin (posesynth_eval): experiment/table.txt.
@@ -115,6 +117,11 @@ estimate() {  # name, seed, flags...
 }
 for seed in 1 2; do
   estimate brachmann "${seed}" --energy=brachmann
+  # The search's ceiling: the truth's error as the energy (a diagnostic), on
+  # the whole search and among Brachmann's refined candidates.
+  estimate oracle "${seed}" --energy=oracle
+  estimate oracle_among_brachmann "${seed}" --energy=oracle \
+      --search_energy=brachmann
   estimate cnn_initial "${seed}" --energy=cnn \
       --cnn_weights="${out}/cnn/cnn_initial_weights.pscnn"
   estimate cnn_trained "${seed}" --energy=cnn \
