@@ -1,15 +1,38 @@
 // The energy network of Krull et al. 2015 (Sec. 3.3) at the paper's size
 // (100x100x6 input, 729k parameters, 4.6 GFLOP per forward pass) on the
-// CPU: forward passes at batch 1 and 32, and the backward pass of one
-// maximum-likelihood step (the ground truth and 100 samples). Counters:
-// poses/s and GFLOP/s (forward FLOP; backward counted as twice forward).
+// CPU, against this machine's arithmetic peak measured in the same run
+// (machine_peak.h):
+//   BM_MachinePeak          the fp32 FMA peak of all cores, and the bf16
+//                           dot-product peak where the CPU has AVX512-BF16;
+//   BM_CnnForward           forward passes at batch 1 and 32, on 1 and 2
+//                           torch threads;
+//   BM_CnnLikelihoodGradient the backward pass of one maximum-likelihood
+//                           step (the ground truth and 100 samples).
+// Counters: ms/pose, GFLOP/s (forward FLOP; backward counted as twice
+// forward), peak GFLOP/s (the peak of the precision used, all cores,
+// measured right after the timed loop) and %peak. Times are wall-clock
+// (UseRealTime): torch's threads do the work.
+//
+//   build/cnn_benchmark --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <thread>
+
+#include "machine_peak.h"
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/cnn/torch_runtime.h"
 
 namespace posesynth {
 namespace {
+
+using benchmarks::MachinePeak;
+using benchmarks::PeakKernel;
+
+int MachineThreads() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 CnnInput RandomInput(int batch, Rng& rng) {
   CnnInput input(batch, 6, 100);
@@ -17,41 +40,99 @@ CnnInput RandomInput(int batch, Rng& rng) {
   return input;
 }
 
-void BM_CnnForward(benchmark::State& state) {
-  ConfigureAllocatorForTorch(2);
-  Rng rng(1);
-  const EnergyNetwork network(CnnArchitecture(), rng);
-  const int batch = static_cast<int>(state.range(0));
-  const CnnInput input = RandomInput(batch, rng);
-  for (auto _ : state) benchmark::DoNotOptimize(network.Forward(input));
-  const double poses = static_cast<double>(state.iterations()) * batch;
-  state.counters["poses/s"] =
-      benchmark::Counter(poses, benchmark::Counter::kIsRate);
-  state.counters["GFLOP/s"] =
-      benchmark::Counter(poses * CnnArchitecture().ForwardFlop() / 1e9,
-                         benchmark::Counter::kIsRate);
+// Sets the counters of a run that did `flop` per iteration in `seconds`
+// (wall clock), against the peak of `kernel` measured now.
+void ReportShareOfPeak(benchmark::State& state, double flop, double poses,
+                       double seconds, PeakKernel kernel) {
+  const double iterations = static_cast<double>(state.iterations());
+  const double gflops = flop * iterations / seconds / 1e9;
+  const double peak =
+      benchmarks::PeakGflops(kernel, MachineThreads(), /*trials=*/3);
+  state.counters["ms/pose"] = 1e3 * seconds / (iterations * poses);
+  state.counters["GFLOP/s"] = gflops;
+  state.counters["peak GFLOP/s"] = peak;
+  state.counters["%peak"] = peak > 0.0 ? 100.0 * gflops / peak : 0.0;
+  state.SetLabel(benchmarks::PeakKernelName(kernel));
 }
-BENCHMARK(BM_CnnForward)->Arg(1)->Arg(32)->Unit(benchmark::kMillisecond);
 
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+// Arg 0: fp32 FMA; 1: bf16 dot products.
+void BM_MachinePeak(benchmark::State& state) {
+  const PeakKernel kernel = state.range(0) == 0 ? benchmarks::Fp32PeakKernel()
+                                                : PeakKernel::kAvx512Bf16;
+  double best = 0.0;
+  for (auto _ : state) {
+    best = std::max(
+        best, benchmarks::MeasureGflops(kernel, MachineThreads(), 1 << 24));
+  }
+  state.counters["GFLOP/s"] = best;
+  state.counters["threads"] = MachineThreads();
+  state.SetLabel(benchmarks::PeakKernelName(kernel));
+}
+
+void PeakArgs(benchmark::internal::Benchmark* b) {
+  b->ArgName("bf16")->Arg(0);
+  if (benchmarks::CpuHasAvx512Bf16()) b->Arg(1);
+}
+BENCHMARK(BM_MachinePeak)->Apply(PeakArgs)->UseRealTime();
+
+// Args: batch, torch threads.
+void BM_CnnForward(benchmark::State& state) {
+  const int batch = static_cast<int>(state.range(0));
+  ConfigureAllocatorForTorch(static_cast<int>(state.range(1)));
+  Rng rng(1);
+  EnergyNetwork network(CnnArchitecture(), rng);
+  const CnnInput input = RandomInput(batch, rng);
+  benchmark::DoNotOptimize(network.Forward(input));  // warm-up
+  const auto start = std::chrono::steady_clock::now();
+  for (auto _ : state) benchmark::DoNotOptimize(network.Forward(input));
+  ReportShareOfPeak(state, batch * CnnArchitecture().ForwardFlop(), batch,
+                    Seconds(start), benchmarks::Fp32PeakKernel());
+  ConfigureAllocatorForTorch(MachineThreads());
+}
+
+void ForwardArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"batch", "threads"});
+  for (int batch : {1, 32}) {
+    for (int threads : {1, 2}) b->Args({batch, threads});
+  }
+}
+BENCHMARK(BM_CnnForward)
+    ->Apply(ForwardArgs)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Args: batch, torch threads.
 void BM_CnnLikelihoodGradient(benchmark::State& state) {
-  ConfigureAllocatorForTorch(2);
+  const int batch = static_cast<int>(state.range(0));
+  ConfigureAllocatorForTorch(static_cast<int>(state.range(1)));
   Rng rng(2);
   EnergyNetwork network(CnnArchitecture(), rng);
-  const int batch = static_cast<int>(state.range(0));
   const CnnInput input = RandomInput(batch, rng);
   std::vector<double> weights(batch, -1.0 / (batch - 1));
   weights[0] = 1.0;
+  network.ZeroGradient();
+  benchmark::DoNotOptimize(network.AccumulateGradient(input, weights));
+  const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) {
     network.ZeroGradient();
     benchmark::DoNotOptimize(network.AccumulateGradient(input, weights));
     network.SgdStep(1e-6);
   }
-  const double poses = static_cast<double>(state.iterations()) * batch;
-  state.counters["GFLOP/s"] =
-      benchmark::Counter(3 * poses * CnnArchitecture().ForwardFlop() / 1e9,
-                         benchmark::Counter::kIsRate);
+  ReportShareOfPeak(state, 3.0 * batch * CnnArchitecture().ForwardFlop(), batch,
+                    Seconds(start), benchmarks::Fp32PeakKernel());
+  ConfigureAllocatorForTorch(MachineThreads());
 }
-BENCHMARK(BM_CnnLikelihoodGradient)->Arg(101)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CnnLikelihoodGradient)
+    ->ArgNames({"batch", "threads"})
+    ->Args({101, 1})
+    ->Args({101, 2})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace posesynth
