@@ -72,6 +72,8 @@ struct EnergyNetwork::Impl {
   // Weight and bias of each layer, leaves of the autograd graph; the
   // convolution weights in channels_last layout (10-30% faster, DESIGN.md).
   std::vector<torch::Tensor> parameters;
+  CnnPrecision precision = CnnPrecision::kFloat32;
+  std::vector<torch::Tensor> conv_bfloat16;  // RefreshReducedCopies
 
   void Allocate() {
     for (const LayerShape& shape : LayerShapes(architecture)) {
@@ -88,6 +90,30 @@ struct EnergyNetwork::Impl {
   // six tanh outputs C1..C4, F1, F2 are appended to it.
   torch::Tensor Forward(const torch::Tensor& x,
                         std::vector<torch::Tensor>* hidden = nullptr) const {
+    return Head(Convolutions(x, hidden), hidden);
+  }
+
+  // Forward in forward_precision. With kBFloat16: C1 in float32 (6 input
+  // channels in millimetres, 3% of the FLOP: in bfloat16 it is both slower
+  // and the largest error), its tanh rounded to bfloat16, C2..C4 on the
+  // bfloat16 copies of their weights (oneDNN sums in float32), and the head
+  // in float32 again.
+  torch::Tensor ForwardInPrecision(const torch::Tensor& x) const {
+    if (precision == CnnPrecision::kFloat32) return Forward(x);
+    const auto& p = parameters;
+    const auto& b = conv_bfloat16;  // C2..C4: weight, bias
+    torch::Tensor h =
+        torch::tanh(torch::conv2d(x, p[0], p[1])).to(torch::kBFloat16);
+    h = torch::tanh(torch::conv2d(h, b[0], b[1]));
+    h = torch::max_pool2d(h, {2, 2}, {2, 2});
+    h = torch::tanh(torch::conv2d(h, b[2], b[3]));
+    h = torch::tanh(torch::conv2d(h, b[4], b[5]));
+    return Head(torch::amax(h, {2, 3}).to(torch::kFloat32), nullptr);
+  }
+
+  // C1..C4 and the max-pools: n x C x S x S -> n x conv4 (float32).
+  torch::Tensor Convolutions(const torch::Tensor& x,
+                             std::vector<torch::Tensor>* hidden) const {
     const auto& p = parameters;
     auto keep = [hidden](const torch::Tensor& h) {
       if (hidden) hidden->push_back(h);
@@ -98,10 +124,31 @@ struct EnergyNetwork::Impl {
     h = torch::max_pool2d(h, {2, 2}, {2, 2});
     h = keep(torch::tanh(torch::conv2d(h, p[4], p[5])));
     h = keep(torch::tanh(torch::conv2d(h, p[6], p[7])));
-    h = torch::amax(h, {2, 3});  // max-pool over the remaining image
-    h = keep(torch::tanh(torch::linear(h, p[8], p[9])));
+    return torch::amax(h, {2, 3});  // max-pool over the remaining image
+  }
+
+  // F1..F3 (float32): n x conv4 -> n energies.
+  torch::Tensor Head(const torch::Tensor& features,
+                     std::vector<torch::Tensor>* hidden) const {
+    const auto& p = parameters;
+    auto keep = [hidden](const torch::Tensor& h) {
+      if (hidden) hidden->push_back(h);
+      return h;
+    };
+    torch::Tensor h = keep(torch::tanh(torch::linear(features, p[8], p[9])));
     h = keep(torch::tanh(torch::linear(h, p[10], p[11])));
     return torch::linear(h, p[12], p[13]).squeeze(1);
+  }
+
+  // After every change of `parameters`: the bfloat16 copies of the weights
+  // and biases of C2..C4 that kBFloat16 reads (none otherwise).
+  void RefreshReducedCopies() {
+    conv_bfloat16.clear();
+    if (precision != CnnPrecision::kBFloat16) return;
+    torch::NoGradGuard no_grad;
+    for (int k = 2; k < 2 * kNumConvLayers; ++k) {
+      conv_bfloat16.push_back(parameters[k].detach().to(torch::kBFloat16));
+    }
   }
 
   // Sum of squares of a layer's weight and bias gradients (0 without one).
@@ -211,12 +258,39 @@ std::vector<double> EnergyNetwork::Forward(const CnnInput& input) const {
           std::min<int64_t>(impl_->max_batch, input.batch - start);
       const torch::Tensor chunk =
           x.narrow(0, start, n).contiguous(torch::MemoryFormat::ChannelsLast);
-      const torch::Tensor out = impl_->Forward(chunk).to(torch::kFloat64);
+      const torch::Tensor out =
+          impl_->ForwardInPrecision(chunk).to(torch::kFloat64);
       const double* values = out.data_ptr<double>();
       energies.insert(energies.end(), values, values + n);
     }
     return energies;
   });
+}
+
+bool EnergyNetwork::BFloat16Supported() {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  __builtin_cpu_init();
+  return at::hasMKLDNN() && __builtin_cpu_supports("avx512bf16");
+#else
+  return false;
+#endif
+}
+
+void EnergyNetwork::SetForwardPrecision(CnnPrecision precision) {
+  TranslateTorchErrors("EnergyNetwork::SetForwardPrecision", [&] {
+    if (precision == CnnPrecision::kBFloat16 && !BFloat16Supported()) {
+      throw Error(
+          "EnergyNetwork::SetForwardPrecision: bfloat16 needs a CPU with "
+          "AVX512-BF16 and libtorch with oneDNN; this one has " +
+          std::string(at::hasMKLDNN() ? "no AVX512-BF16" : "no oneDNN"));
+    }
+    impl_->precision = precision;
+    impl_->RefreshReducedCopies();
+  });
+}
+
+CnnPrecision EnergyNetwork::forward_precision() const {
+  return impl_->precision;
 }
 
 std::vector<double> EnergyNetwork::AccumulateGradient(
@@ -296,6 +370,7 @@ std::vector<double> EnergyNetwork::SgdStep(double learning_rate) {
     for (torch::Tensor& p : impl_->parameters) {
       if (p.grad().defined()) p.add_(p.grad(), -learning_rate);
     }
+    impl_->RefreshReducedCopies();
     std::vector<double> steps = GradientNorms();
     for (double& step : steps) step *= std::abs(learning_rate);
     return steps;
@@ -319,6 +394,7 @@ std::vector<double> EnergyNetwork::LayerNormalizedStep(double rate) {
       }
       steps[layer] = factor * gradient_norm;
     }
+    impl_->RefreshReducedCopies();
     return steps;
   });
 }
@@ -371,6 +447,7 @@ void EnergyNetwork::SetParameters(const std::vector<float>& parameters) {
       p.copy_(source);
       offset += p.numel();
     }
+    impl_->RefreshReducedCopies();
   });
 }
 
@@ -379,6 +456,7 @@ void EnergyNetwork::ScaleOutputLayer(double factor) {
     torch::NoGradGuard no_grad;
     impl_->parameters[2 * kNumLayers - 2].mul_(factor);
     impl_->parameters[2 * kNumLayers - 1].mul_(factor);
+    impl_->RefreshReducedCopies();
   });
 }
 

@@ -5,7 +5,8 @@
 //   BM_MachinePeak          the fp32 FMA peak of all cores, and the bf16
 //                           dot-product peak where the CPU has AVX512-BF16;
 //   BM_CnnForward           forward passes at batch 1 and 32, on 1 and 2
-//                           torch threads;
+//                           torch threads, float32 and (where supported)
+//                           bfloat16 convolutions;
 //   BM_CnnLikelihoodGradient the backward pass of one maximum-likelihood
 //                           step (the ground truth and 100 samples).
 // Counters: ms/pose, GFLOP/s (forward FLOP; backward counted as twice
@@ -80,25 +81,32 @@ void PeakArgs(benchmark::internal::Benchmark* b) {
 }
 BENCHMARK(BM_MachinePeak)->Apply(PeakArgs)->UseRealTime();
 
-// Args: batch, torch threads.
+// Args: batch, torch threads, bf16 (0: float32; 1: CnnPrecision::kBFloat16).
 void BM_CnnForward(benchmark::State& state) {
   const int batch = static_cast<int>(state.range(0));
   ConfigureAllocatorForTorch(static_cast<int>(state.range(1)));
+  const bool bf16 = state.range(2) != 0;
   Rng rng(1);
   EnergyNetwork network(CnnArchitecture(), rng);
+  if (bf16) network.SetForwardPrecision(CnnPrecision::kBFloat16);
   const CnnInput input = RandomInput(batch, rng);
   benchmark::DoNotOptimize(network.Forward(input));  // warm-up
   const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) benchmark::DoNotOptimize(network.Forward(input));
-  ReportShareOfPeak(state, batch * CnnArchitecture().ForwardFlop(), batch,
-                    Seconds(start), benchmarks::Fp32PeakKernel());
+  ReportShareOfPeak(
+      state, batch * CnnArchitecture().ForwardFlop(), batch, Seconds(start),
+      bf16 ? PeakKernel::kAvx512Bf16 : benchmarks::Fp32PeakKernel());
   ConfigureAllocatorForTorch(MachineThreads());
 }
 
 void ForwardArgs(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"batch", "threads"});
+  b->ArgNames({"batch", "threads", "bf16"});
+  const bool bf16 = EnergyNetwork::BFloat16Supported();
   for (int batch : {1, 32}) {
-    for (int threads : {1, 2}) b->Args({batch, threads});
+    for (int threads : {1, 2}) {
+      b->Args({batch, threads, 0});
+      if (bf16) b->Args({batch, threads, 1});
+    }
   }
 }
 BENCHMARK(BM_CnnForward)

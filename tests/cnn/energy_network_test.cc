@@ -476,6 +476,61 @@ TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
 // would take 155 GB; 65536 is the widest layer an architecture may have)
 // fails with the posesynth::Error that callers catch, naming the network and
 // torch's reason, not with torch's own exception type.
+TEST_F(EnergyNetworkTest, Float32IsTheDefaultPrecision) {
+  Rng rng(11);
+  EXPECT_EQ(EnergyNetwork(TinyArchitecture(), rng).forward_precision(),
+            CnnPrecision::kFloat32);
+}
+
+// Where the CPU has AVX512-BF16: Forward in bfloat16 stays near the
+// plain-loop reference, follows every change of the weights, and float32
+// comes back bit for bit. Elsewhere the option is refused.
+TEST_F(EnergyNetworkTest, BFloat16ForwardFollowsTheWeightsOrIsRefused) {
+  Rng rng(12);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  const CnnInput input = RandomInput(a, 4, rng);
+  const std::vector<double> float32 = network.Forward(input);
+  if (!EnergyNetwork::BFloat16Supported()) {
+    EXPECT_THROW(network.SetForwardPrecision(CnnPrecision::kBFloat16), Error);
+    EXPECT_EQ(network.forward_precision(), CnnPrecision::kFloat32);
+    EXPECT_EQ(network.Forward(input), float32);
+    return;
+  }
+  network.SetForwardPrecision(CnnPrecision::kBFloat16);
+  EXPECT_EQ(network.forward_precision(), CnnPrecision::kBFloat16);
+  auto expect_near_reference = [&](const char* when) {
+    const std::vector<double> energies = network.Forward(input);
+    ReferenceNetwork reference(a, network.Parameters());
+    for (int k = 0; k < input.batch; ++k) {
+      const double e = reference.Energy(input, k);
+      EXPECT_NEAR(energies[k], e, 0.02 * (0.1 + std::abs(e))) << when << k;
+    }
+    return energies;
+  };
+  const std::vector<double> initial = expect_near_reference("initial ");
+  EXPECT_NE(initial, float32);  // rounded to bfloat16 indeed
+  network.ScaleOutputLayer(3.0);
+  expect_near_reference("scaled output ");
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= -2.0f;
+  network.SetParameters(p);
+  expect_near_reference("new parameters ");
+  std::vector<double> weights(input.batch, 1.0);
+  network.ZeroGradient();
+  network.AccumulateGradient(input, weights);
+  network.SgdStep(0.5);
+  expect_near_reference("after SgdStep ");
+  network.LayerNormalizedStep(0.1);
+  expect_near_reference("after LayerNormalizedStep ");
+  const std::vector<double> changed = network.Forward(input);
+  network.SetForwardPrecision(CnnPrecision::kFloat32);
+  EnergyNetwork same(a, rng);
+  same.SetParameters(network.Parameters());
+  EXPECT_EQ(network.Forward(input), same.Forward(input));
+  EXPECT_NE(network.Forward(input), changed);
+}
+
 TEST_F(EnergyNetworkTest, TorchErrorsLeaveAsPosesynthErrors) {
   CnnArchitecture huge = TinyArchitecture();
   huge.conv1 = 1;

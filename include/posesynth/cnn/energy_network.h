@@ -11,11 +11,25 @@
 
 namespace posesynth {
 
+// The arithmetic of EnergyNetwork::Forward.
+enum class CnnPrecision {
+  // Weights, activations and sums in float32 (the default; training, the
+  // tests and every shipped result use it).
+  kFloat32,
+  // Opt-in: the convolutions C2..C4 (97% of the FLOP) read weights and
+  // activations rounded to bfloat16 (8 significant bits) and sum in float32
+  // (oneDNN on AVX512-BF16); C1 and the fully connected layers stay
+  // float32. Changes the energies by a small relative amount
+  // (docs/performance.md).
+  kBFloat16,
+};
+
 // The CNN f(x, r(H); theta) of Krull et al. 2015, Sec. 3.3, whose single
 // output is the energy E(H, x; theta) (Eq. 2). Layers as CnnArchitecture
 // describes; tanh after every convolution and every hidden fully connected
-// layer, none after the output. libtorch (float32, CPU, channels_last)
-// stays behind this interface.
+// layer, none after the output. libtorch (float32 unless
+// SetForwardPrecision says otherwise, CPU, channels_last, oneDNN where
+// compiled in) stays behind this interface.
 //
 // Parameters() order: for each layer C1 C2 C3 C4 F1 F2 F3, its weight
 // (conv: out x in x 3 x 3; fc: out x in, row-major) and then its bias.
@@ -56,6 +70,15 @@ class EnergyNetwork {
   // posesynth::Error when the input's channels or size differ from the
   // architecture's.
   std::vector<double> Forward(const CnnInput& input) const;
+
+  // Whether kBFloat16 is fast here: the installed libtorch has oneDNN and
+  // the CPU has AVX512-BF16 (detected at run time).
+  static bool BFloat16Supported();
+  // The arithmetic of Forward (AccumulateGradient and SaturatedShare stay
+  // float32). Throws posesynth::Error for kBFloat16 where
+  // !BFloat16Supported() (it would be emulated, several times slower).
+  void SetForwardPrecision(CnnPrecision precision);
+  CnnPrecision forward_precision() const;
 
   // Adds d(sum_k weights[k] E_k)/d theta to the gradient buffer and returns
   // the energies E_k. With `saturated_share`, also sets it to
