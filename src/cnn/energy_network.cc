@@ -73,7 +73,7 @@ struct EnergyNetwork::Impl {
   // convolution weights in channels_last layout (10-30% faster, DESIGN.md).
   std::vector<torch::Tensor> parameters;
   CnnPrecision precision = CnnPrecision::kFloat32;
-  std::vector<torch::Tensor> conv_bfloat16;  // RefreshReducedCopies
+  std::vector<torch::Tensor> conv_bfloat16;  // see RefreshReducedCopies
 
   void Allocate() {
     for (const LayerShape& shape : LayerShapes(architecture)) {
@@ -94,10 +94,10 @@ struct EnergyNetwork::Impl {
   }
 
   // Forward in forward_precision. With kBFloat16: C1 in float32 (6 input
-  // channels in millimetres, 3% of the FLOP: in bfloat16 it is both slower
-  // and the largest error), its tanh rounded to bfloat16, C2..C4 on the
-  // bfloat16 copies of their weights (oneDNN sums in float32), and the head
-  // in float32 again.
+  // channels, 3% of the FLOP; in bfloat16 it was slower and further from
+  // float32, docs/performance.md), its tanh rounded to bfloat16, C2..C4 on
+  // the bfloat16 copies of their weights (oneDNN sums in float32), and the
+  // head in float32 again.
   torch::Tensor ForwardInPrecision(const torch::Tensor& x) const {
     if (precision == CnnPrecision::kFloat32) return Forward(x);
     const auto& p = parameters;
