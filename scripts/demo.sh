@@ -20,6 +20,10 @@ flags=configs/demo.flags
 threads="$(nproc)"
 mkdir -p "${out}"
 export LP_NUM_THREADS=0
+# libgomp's threads sleep instead of spinning between torch's parallel
+# regions: on cores shared with other processes (tests run two at a time)
+# spinning made two torch threads 5x slower than one (docs/performance.md).
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 
 # The forest trains on cluttered tables like the test's (other seed): on
 # 640x480 scenes it segments and regresses markedly better than when trained

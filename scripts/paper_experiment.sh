@@ -46,6 +46,9 @@ for program in posesynth_generate posesynth_train_forest posesynth_train_cnn \
     exit 1
   fi
 done
+# libgomp's threads sleep instead of spinning between torch's parallel
+# regions (docs/performance.md: spinning on shared cores cost 5x).
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 start=$(date +%s)
 
 protocol="${PROTOCOL:-paper}"

@@ -9,6 +9,10 @@ bash scripts/build.sh
 build_dir="${POSESYNTH_BUILD_DIR:-build}"
 # llvmpipe renders on the calling thread: tests run two at a time instead.
 export LP_NUM_THREADS=0
+# libgomp's threads sleep instead of spinning between torch's parallel
+# regions: on cores shared with other processes (tests run two at a time)
+# spinning made two torch threads 5x slower than one (docs/performance.md).
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 log="${build_dir}/ctest_output.txt"
 status=0
 ctest --test-dir "${build_dir}" --output-on-failure -j "$(nproc)" --timeout 600 \
