@@ -7,7 +7,7 @@
 #include "posesynth/core/camera.h"
 #include "posesynth/core/pose.h"
 #include "posesynth/forest/forest_prediction.h"
-#include "posesynth/io/bop_dataset.h"
+#include "posesynth/io/object_model.h"
 
 namespace posesynth {
 

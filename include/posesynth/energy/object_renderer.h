@@ -6,7 +6,7 @@
 
 #include "posesynth/core/camera.h"
 #include "posesynth/core/pose.h"
-#include "posesynth/io/bop_dataset.h"
+#include "posesynth/io/object_model.h"
 #include "posesynth/render/renderer.h"
 
 namespace posesynth {

@@ -10,6 +10,7 @@
 #include "posesynth/io/bop_scene.h"
 #include "posesynth/io/mesh.h"
 #include "posesynth/io/models_info.h"
+#include "posesynth/io/object_model.h"
 
 namespace posesynth {
 
@@ -25,13 +26,6 @@ struct Frame {
   cv::Mat depth_mm;  // CV_32FC1
   std::vector<GroundTruthInstance> gt;
   std::vector<InstanceInfo> gt_info;  // same order as gt
-};
-
-// A known object: its full mesh (for metrics) and its models_info entry.
-struct ObjectModel {
-  int obj_id = 0;
-  Mesh mesh;
-  ModelInfo info;
 };
 
 // A dataset in the BOP layout:
