@@ -13,13 +13,14 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app_flags.h"
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/eval/color_statistics.h"
@@ -108,10 +109,8 @@ int Run() {
   std::printf("\n%6s %9s %6s %6s %6s %6s %6s %6s %6s %6s %6s\n", "obj",
               "pixels", "R", "G", "B", "std R", "std G", "std B", "sat",
               "value", "pair d");
-  std::ofstream csv;
+  std::ostringstream csv;
   if (!FLAGS_output.empty()) {
-    csv.open(FLAGS_output);
-    if (!csv) throw Error(FLAGS_output + ": cannot write");
     csv << "obj_id,pixels,mean_r,mean_g,mean_b,std_r,std_g,std_b,saturation,"
            "value,pair_difference\n";
   }
@@ -122,13 +121,14 @@ int Run() {
         obj_id, static_cast<long long>(s.pixels()), mean[0], mean[1], mean[2],
         spread[0], spread[1], spread[2], s.MeanSaturation(), s.MeanValue(),
         s.MeanPairDifference());
-    if (csv.is_open()) {
+    if (!FLAGS_output.empty()) {
       csv << obj_id << ',' << s.pixels() << ',' << mean[0] << ',' << mean[1]
           << ',' << mean[2] << ',' << spread[0] << ',' << spread[1] << ','
           << spread[2] << ',' << s.MeanSaturation() << ',' << s.MeanValue()
           << ',' << s.MeanPairDifference() << '\n';
     }
   }
+  if (!FLAGS_output.empty()) WriteFileAtomically(FLAGS_output, csv.str());
   return 0;
 }
 

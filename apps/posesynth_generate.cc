@@ -8,11 +8,12 @@
 #include <glog/logging.h>
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "app_flags.h"
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/synth/dataset_generator.h"
 
@@ -96,7 +97,7 @@ void Report(const posesynth::GenerationSummary& summary,
               summary.visib_fract.size());
   std::printf("visib_fract    instances   share\n");
   const std::string csv_path = output_dir + "/" + split + "_visib_fract.csv";
-  std::ofstream csv(csv_path);
+  std::ostringstream csv;
   csv << "bin_low,bin_high,instances,share\n";
   for (int b = 0; b < 10; ++b) {
     std::printf("[%.1f, %.1f%c  %9d  %5.1f%%\n", b / 10.0, (b + 1) / 10.0,
@@ -106,17 +107,16 @@ void Report(const posesynth::GenerationSummary& summary,
   }
   std::printf("below 50%% visible: %.1f%%   below 10%% visible: %.1f%%\n",
               100.0 * below_half / n, 100.0 * below_tenth / n);
-  std::ofstream json(output_dir + "/" + split + "_generation.json");
+  std::ostringstream json;
   json << "{\n \"split\": \"" << split << "\",\n \"seed\": " << seed
        << ",\n \"scenes\": " << summary.num_scenes
        << ",\n \"images\": " << summary.num_images
        << ",\n \"instances\": " << summary.visib_fract.size()
        << ",\n \"fraction_below_50_visible\": " << below_half / n
        << ",\n \"fraction_below_10_visible\": " << below_tenth / n << "\n}\n";
-  if (!csv || !json) {
-    throw posesynth::Error(output_dir +
-                           ": the summary files cannot be written");
-  }
+  posesynth::WriteFileAtomically(csv_path, csv.str());
+  posesynth::WriteFileAtomically(output_dir + "/" + split + "_generation.json",
+                                 json.str());
   LOG(INFO) << "histogram: " << csv_path;
 }
 

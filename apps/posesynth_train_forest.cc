@@ -8,13 +8,14 @@
 //       --forest_dataset=/tmp/lmo_synth --forest_output=/tmp/forest.bin
 //       --forest_visualize=/tmp/forest_png        (one command line)
 // With --forest_input=<file> it skips training and evaluates/visualises
-// that forest.
+// that forest. Training does not resume: the forest is saved (whole, or not
+// at all) once every tree is trained, and an interrupted run starts again
+// from its first tree.
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -23,6 +24,7 @@
 
 #include "app_flags.h"
 #include "forest_flags.h"
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_evaluation.h"
@@ -185,6 +187,10 @@ int Run() {
     options.probe_smoothing = parameters.probe_smoothing;
     options.num_threads = FLAGS_forest_num_threads;
     LOG(INFO) << "seed " << FLAGS_forest_seed << ", " << parameters.ToString();
+    LOG(INFO) << "training does not resume: " << FLAGS_forest_output
+              << " is written once all " << parameters.num_trees
+              << " trees are trained, and an interrupted run restarts from "
+                 "the first tree";
     const Rng rng(FLAGS_forest_seed);
     const TrainingSet training_set =
         BuildTrainingSet(dataset, options, rng.Fork(0));
@@ -276,9 +282,7 @@ int Run() {
           : (!FLAGS_forest_output.empty() ? FLAGS_forest_output + ".json"
                                           : std::string());
   if (!json_path.empty()) {
-    std::ofstream file(json_path);
-    if (!file) throw Error(json_path + ": cannot write the statistics");
-    file << stats.dump(2) << "\n";
+    WriteFileAtomically(json_path, stats.dump(2) + "\n");
     LOG(INFO) << "wrote " << json_path;
   }
   return 0;
@@ -291,6 +295,8 @@ int main(int argc, char** argv) {
   return posesynth::RunApp(
       "posesynth_train_forest",
       "trains the object-coordinate forest of Brachmann et al. 2014 on a BOP "
-      "train split and evaluates it on a held-out split",
+      "train split and evaluates it on a held-out split. Training does not "
+      "resume: the forest is written once all its trees are trained, and an "
+      "interrupted run restarts from the first tree.",
       argc, argv, [] { return posesynth::Run(); });
 }

@@ -2,6 +2,7 @@
 
 // Helpers of the tests that run a posesynth program end to end.
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -41,6 +42,40 @@ inline int RunProgram(const std::string& program, const std::string& arguments,
   const int status = std::system(
       (program + " " + arguments + " >" + out + " 2>" + err).c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Starts the program with the arguments in a child process, stdout and
+// stderr to the file log (emptied before it returns, so that what the log
+// shows is this run's), and returns at once: the child's pid (the
+// program's own: the shell that redirects execs it).
+inline pid_t StartProgram(const std::string& program,
+                          const std::string& arguments,
+                          const std::string& log) {
+  std::ofstream(log, std::ios::trunc).close();
+  const std::string command =
+      "exec " + program + " " + arguments + " >" + log + " 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Whether the program started by StartProgram still runs (false once it
+// has exited; its exit status is then collected).
+inline bool ProgramRuns(pid_t pid) {
+  int status = 0;
+  return waitpid(pid, &status, WNOHANG) == 0;
+}
+
+// Kills the program started by StartProgram with SIGKILL and waits for it:
+// true when the signal ended it, false when it had exited before.
+inline bool KillProgram(pid_t pid) {
+  kill(pid, SIGKILL);
+  int status = 0;
+  if (waitpid(pid, &status, 0) != pid) return false;
+  return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }
 
 // An empty directory <build>/<name>_<pid> for a test suite's files: one per

@@ -658,6 +658,19 @@ void WriteCameraJson(const std::string& path, const Camera& camera,
   WriteFileAtomically(path, j.dump(1) + "\n");
 }
 
+// Copies the file from onto to whole or not at all: into to + ".partial",
+// then renamed onto to.
+void CopyFileAtomically(const std::string& from, const std::string& to) {
+  const std::string partial = to + ".partial";
+  std::error_code error;
+  fs::copy_file(from, partial, fs::copy_options::overwrite_existing, error);
+  if (!error) fs::rename(partial, to, error);
+  if (error) {
+    fs::remove(partial, error);
+    throw Error(from + ": cannot be copied to " + to);
+  }
+}
+
 // models/ (and models_eval/) of the targets, models_info.json, camera.json.
 void WriteDatasetFiles(const GeneratorConfig& config,
                        const MeshLibrary& library,
@@ -672,15 +685,12 @@ void WriteDatasetFiles(const GeneratorConfig& config,
   for (const auto& entry : library.target_info) {
     const std::string from = source.ModelPath(entry.first);
     const std::string to = target.ModelPath(entry.first);
-    fs::copy_file(from, to, fs::copy_options::overwrite_existing, error);
-    if (error) throw Error(from + ": cannot be copied to " + to);
+    CopyFileAtomically(from, to);
     if (has_eval) {
       const std::string eval_from = source.EvalModelPath(entry.first);
-      const std::string eval_to = output_root + "/models_eval/" +
-                                  fs::path(eval_from).filename().string();
-      fs::copy_file(eval_from, eval_to, fs::copy_options::overwrite_existing,
-                    error);
-      if (error) throw Error(eval_from + ": cannot be copied to " + eval_to);
+      CopyFileAtomically(eval_from,
+                         output_root + "/models_eval/" +
+                             fs::path(eval_from).filename().string());
     }
   }
   WriteModelsInfo(output_root + "/models/models_info.json",
@@ -747,6 +757,14 @@ GenerationSummary RenderPlans(const GeneratorConfig& config,
     progress = std::make_unique<ProgressBar>(static_cast<int64_t>(plans.size()),
                                              label, "img");
   }
+  // A scene written over an older one is refused by readers until it is
+  // whole again: its scene_camera.json goes first, and is written last.
+  for (const ImagePlan& plan : plans) {
+    std::error_code ignored;
+    fs::remove(
+        SceneDir(output_root, split, plan.scene_id) + "/scene_camera.json",
+        ignored);
+  }
   std::string error;
   std::mutex error_mutex;
   const int threads =
@@ -808,11 +826,15 @@ GenerationSummary RenderPlans(const GeneratorConfig& config,
       summary.visib_fract.push_back(instance.visib_fract);
     }
   }
+  // Each file is written whole or not at all (WriteFileAtomically), and
+  // scene_camera.json, which a reader needs first, comes last: a run killed
+  // before it leaves a scene that every reader refuses ("scene_camera.json:
+  // file missing"), never one read without its ground truth.
   for (const auto& entry : gt) {
     const std::string dir = SceneDir(output_root, split, entry.first);
     WriteSceneGroundTruth(dir + "/scene_gt.json", entry.second);
-    WriteSceneCameras(dir + "/scene_camera.json", cameras[entry.first]);
     WriteSceneGroundTruthInfo(dir + "/scene_gt_info.json", info[entry.first]);
+    WriteSceneCameras(dir + "/scene_camera.json", cameras[entry.first]);
   }
   summary.num_scenes = static_cast<int>(gt.size());
   summary.num_images = static_cast<int>(plans.size());

@@ -2,19 +2,25 @@
 // real LM-O model, generated at test time. It trains, saves a forest that
 // loads, writes its statistics, and --forest_visualize writes the images of
 // Krull et al. 2015, Fig. 2b beside the ground-truth coordinates; bad input
-// ends with exit code 1 and a message naming the file.
+// ends with exit code 1 and a message naming the file. Training does not
+// resume, and says so: a run killed while training leaves no forest, and
+// the run after it trains the uninterrupted run's forest from the start.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 #include <string>
+#include <thread>
 
 #include "../app_testing.h"
+#include "posesynth/core/rng.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/image_io.h"
@@ -127,6 +133,57 @@ TEST_F(TrainForestAppTest, TrainsSavesAndVisualisesBesideTheTruth) {
     cv::cvtColor(coordinates, drawn, cv::COLOR_BGR2GRAY);
     EXPECT_EQ(cv::countNonZero((drawn > 0) & (probability <= 127)), 0) << name;
   }
+}
+
+TEST_F(TrainForestAppTest, SaysItDoesNotResume) {
+  const std::string log = *dir_ + "/log_help.txt";
+  RunApp("--help", log);
+  EXPECT_NE(ReadText(log).find("Training does not resume"), std::string::npos)
+      << ReadText(log);
+}
+
+TEST_F(TrainForestAppTest, RunKilledWhileTrainingLeavesAWholeForestOrNone) {
+  const std::string whole = *dir_ + "/whole_forest.bin";
+  const std::string killed = *dir_ + "/killed_forest.bin";
+  const std::string log = *dir_ + "/log_killed.txt";
+  const std::string flags = Flags() + " --forest_num_trees=3";
+  ASSERT_EQ(RunApp(flags + " --forest_output=" + whole, log), 0)
+      << ReadText(log);
+  const std::string saying =
+      "training does not resume: " + killed +
+      " is written once all 3 trees "
+      "are trained, and an interrupted run restarts from the first tree";
+  const double train_seconds =
+      nlohmann::json::parse(ReadText(whole + ".json"))["training"]["seconds"];
+
+  // Killed at a drawn time within a training's length after it says so,
+  // twice: the forest file is whole or absent.
+  Rng rng(3);
+  std::uniform_real_distribution<double> delay(0.0, train_seconds);
+  for (int kill = 0; kill < 2; ++kill) {
+    const pid_t pid =
+        testing::StartProgram(kApp, flags + " --forest_output=" + killed, log);
+    ASSERT_GT(pid, 0);
+    while (testing::ProgramRuns(pid) &&
+           ReadText(log).find(saying) == std::string::npos) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::this_thread::sleep_for(
+        std::chrono::duration<double>(delay(rng.engine())));
+    testing::KillProgram(pid);
+    EXPECT_NE(ReadText(log).find(saying), std::string::npos) << ReadText(log);
+    if (fs::exists(killed)) {
+      EXPECT_TRUE(ReadText(killed) == ReadText(whole))
+          << killed << " is not whole";
+    }
+    if (fs::exists(killed + ".json")) {
+      EXPECT_TRUE(nlohmann::json::accept(ReadText(killed + ".json")));
+    }
+  }
+  ASSERT_EQ(RunApp(flags + " --forest_output=" + killed, log), 0)
+      << ReadText(log);
+  EXPECT_TRUE(ReadText(killed) == ReadText(whole))
+      << killed << " is not the uninterrupted run's forest";
 }
 
 TEST_F(TrainForestAppTest, MissingDatasetIsNamedAndExitsWithOne) {

@@ -2,15 +2,24 @@
 // that is missing or whose models_info.json is corrupt, a split that is
 // neither train nor test and a flag value of the wrong type each end the
 // program with exit code 1 and a message that names the problem, before
-// anything is written; messages are glog's, on stderr.
+// anything is written; messages are glog's, on stderr. A run killed
+// (SIGKILL) at random points leaves only whole files, each the one an
+// uninterrupted run writes, and no scene that reads without all of its
+// files.
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
+#include <thread>
 
 #include "../app_testing.h"
+#include "posesynth/core/error.h"
+#include "posesynth/core/rng.h"
+#include "posesynth/io/bop_dataset.h"
 
 namespace posesynth {
 namespace {
@@ -103,6 +112,99 @@ TEST_F(GenerateAppTest, FlagValueOfTheWrongTypeIsNamedAndExitsWithOne) {
   EXPECT_NE(printed.find("'many'"), std::string::npos) << printed;
   EXPECT_NE(printed.find("synth_num_scenes"), std::string::npos) << printed;
   EXPECT_FALSE(fs::exists(output()));
+}
+
+// Two tables of three 160x120 images of two LM-O objects.
+std::string TinyTestSplitFlags() {
+  return "--synth_models_root=" POSESYNTH_SOURCE_DIR
+         "/data/lmo --synth_distractor_roots=" POSESYNTH_SOURCE_DIR
+         "/data/lm_extra --synth_obj_ids=1,5 --synth_num_scenes=2"
+         " --synth_images_per_scene=3 --synth_width=160 --synth_height=120"
+         " --synth_max_render_triangles=3000 --synth_num_primitives=3"
+         " --synth_distractors_per_scene=1 --synth_num_threads=2";
+}
+
+// What a killed run left in killed, against the uninterrupted run's
+// dataset whole: every file but a cut write's ".partial" equals whole's
+// file of that name, and every scene that has its scene_camera.json reads
+// with all of its images, masks and ground truth.
+void ExpectWholeFilesAndScenes(const std::string& killed,
+                               const std::string& whole) {
+  for (const fs::directory_entry& entry :
+       fs::recursive_directory_iterator(killed)) {
+    if (!entry.is_regular_file() || entry.path().extension() == ".partial")
+      continue;
+    const std::string relative =
+        fs::relative(entry.path(), killed).generic_string();
+    EXPECT_TRUE(ReadText(entry.path().string()) ==
+                ReadText(whole + "/" + relative))
+        << relative << " is not the uninterrupted run's";
+  }
+  if (!fs::is_directory(killed + "/test")) return;
+  const BopDataset dataset(killed);
+  const BopDataset expected(whole);
+  for (int scene : dataset.SceneIds("test")) {
+    if (!fs::exists(dataset.ScenePath("test", scene) + "/scene_camera.json")) {
+      EXPECT_THROW(dataset.ImageIds("test", scene), Error);
+      continue;
+    }
+    ASSERT_EQ(dataset.ImageIds("test", scene),
+              expected.ImageIds("test", scene));
+    for (int image : dataset.ImageIds("test", scene)) {
+      const Frame frame = dataset.LoadFrame("test", scene, image);
+      EXPECT_FALSE(frame.rgb.empty());
+      EXPECT_FALSE(frame.depth_mm.empty());
+      EXPECT_EQ(frame.gt.size(),
+                expected.LoadFrame("test", scene, image).gt.size());
+      EXPECT_EQ(frame.gt_info.size(), frame.gt.size());
+      for (size_t i = 0; i < frame.gt.size(); ++i) {
+        EXPECT_TRUE(fs::exists(
+            dataset.MaskVisibPath("test", scene, image, static_cast<int>(i))));
+      }
+    }
+  }
+}
+
+TEST(GenerateKillTest, KilledRunLeavesWholeFilesAndNoHalfScene) {
+  const std::string dir = testing::ProcessTestDir("generate_kill_test");
+  const std::string whole = dir + "/whole";
+  const std::string killed = dir + "/killed";
+  const std::string log = dir + "/log.txt";
+  fs::create_directories(dir);
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_EQ(
+      testing::RunProgram(
+          kApp, TinyTestSplitFlags() + " --synth_output_dir=" + whole, log),
+      0)
+      << ReadText(log);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
+  ASSERT_TRUE(fs::exists(whole + "/test/000001/scene_camera.json"));
+
+  // Kills at drawn times within an uninterrupted run's length, each into
+  // what the one before left.
+  Rng rng(7);
+  std::uniform_real_distribution<double> when(0.0, seconds);
+  for (int kill = 0; kill < 4; ++kill) {
+    const double after = when(rng.engine());
+    SCOPED_TRACE("killed after " + std::to_string(after) + " s");
+    const pid_t pid = testing::StartProgram(
+        kApp, TinyTestSplitFlags() + " --synth_output_dir=" + killed, log);
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::duration<double>(after));
+    testing::KillProgram(pid);
+    if (fs::exists(killed)) ExpectWholeFilesAndScenes(killed, whole);
+  }
+  // Run again, it completes the dataset.
+  ASSERT_EQ(
+      testing::RunProgram(
+          kApp, TinyTestSplitFlags() + " --synth_output_dir=" + killed, log),
+      0)
+      << ReadText(log);
+  ExpectWholeFilesAndScenes(killed, whole);
+  EXPECT_TRUE(fs::exists(killed + "/test/000001/scene_camera.json"));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,22 +1,32 @@
 // End-to-end: the posesynth_train_cnn program on a tiny generated dataset of
 // the two lm_extra objects (15 to train on, 4 to validate on, as in the
 // paper) with a tiny forest and CNN. It writes its weights, checkpoint and
-// log, and a stopped run resumed from its checkpoint logs what one
-// uninterrupted run logs.
+// log, a stopped run resumed from its checkpoint logs what one
+// uninterrupted run logs, and a run killed (SIGKILL) at random points and
+// resumed each time ends with the uninterrupted run's weights file, bit for
+// bit, every file it had written whole at each kill.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../app_testing.h"
+#include "posesynth/cnn/weights_file.h"
+#include "posesynth/core/rng.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_training_data.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/synth/dataset_generator.h"
+#include "posesynth/train/training_checkpoint.h"
 
 namespace posesynth {
 namespace {
@@ -41,6 +51,44 @@ std::vector<std::string> LogRowsWithoutTime(const std::string& path) {
   while (std::getline(text, line))
     rows.push_back(line.substr(0, line.rfind(',')));
   return rows;
+}
+
+// The steps done by the checkpoint at path: 0 when there is none. A
+// checkpoint that does not read fails the test.
+int CheckpointSteps(const std::string& path) {
+  if (!fs::exists(path)) return 0;
+  try {
+    return ReadCheckpoint(path).step;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << e.what();
+    return 0;
+  }
+}
+
+// Every file of a posesynth_train_cnn output directory is whole: the
+// checkpoint and the weights read, the log ends its last row and the plot
+// decodes. A ".partial" file is a write the kill cut short (the next write
+// of that file replaces it); anything else is unexpected.
+void ExpectEveryFileWhole(const std::string& dir, const std::string& when) {
+  SCOPED_TRACE(when);
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    const std::string path = entry.path().string();
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".partial") continue;
+    if (name == "checkpoint.pstrain") {
+      EXPECT_NO_THROW(ReadCheckpoint(path)) << path;
+    } else if (entry.path().extension() == ".pscnn") {
+      EXPECT_NO_THROW(ReadWeightsFile(path)) << path;
+    } else if (name == "training_log.csv") {
+      const std::string text = ReadText(path);
+      EXPECT_EQ(text.rfind("step,", 0), 0u) << path;
+      EXPECT_EQ(text.back(), '\n') << path;
+    } else if (name == "training_log.png") {
+      EXPECT_FALSE(cv::imread(path, cv::IMREAD_UNCHANGED).empty()) << path;
+    } else {
+      ADD_FAILURE() << "unexpected file " << path;
+    }
+  }
 }
 
 class TrainCnnAppTest : public ::testing::Test {
@@ -117,6 +165,61 @@ TEST_F(TrainCnnAppTest, ResumedRunLogsWhatOneUninterruptedRunLogs) {
       LogRowsWithoutTime(whole + "/training_log.csv");
   ASSERT_EQ(expected.size(), 3u);
   EXPECT_EQ(LogRowsWithoutTime(stopped + "/training_log.csv"), expected);
+}
+
+TEST_F(TrainCnnAppTest,
+       RunKilledAtRandomPointsEndsWithTheUninterruptedWeights) {
+  constexpr int kSteps = 6;
+  const std::string run = *dir_ + "/killed";
+  const std::string weights = run + "/cnn_weights.pscnn";
+  const std::string checkpoint = run + "/checkpoint.pstrain";
+  const std::string log = *dir_ + "/killed_log.txt";
+  // The uninterrupted run, in the directory the killed one will use (its
+  // path is in the weights file's header).
+  ASSERT_EQ(RunApp(Flags(kSteps, run), log), 0) << ReadText(log);
+  const std::string expected_weights = ReadText(weights);
+  const std::vector<std::string> expected_log =
+      LogRowsWithoutTime(run + "/training_log.csv");
+  ASSERT_FALSE(expected_weights.empty());
+  ASSERT_EQ(expected_log.size(), static_cast<size_t>(kSteps));
+  double step_seconds = 0.0;
+  for (const TrainingLogRow& row : ReadCheckpoint(checkpoint).log)
+    step_seconds += row.seconds / kSteps;
+  fs::remove_all(run);
+
+  // Four kills, each once the checkpoint has at least a drawn number of
+  // steps (0: during start-up) and a drawn delay of up to a step later.
+  Rng rng(20);
+  std::mt19937_64& draw = rng.engine();
+  std::vector<int> after_steps = {0, 1, 2, 3, 4};
+  std::shuffle(after_steps.begin(), after_steps.end(), draw);
+  after_steps.resize(4);
+  std::sort(after_steps.begin(), after_steps.end());
+  std::uniform_real_distribution<double> delay(0.0, step_seconds);
+  int kills = 0;
+  for (int after : after_steps) {
+    const pid_t pid = testing::StartProgram(kApp, Flags(kSteps, run), log);
+    ASSERT_GT(pid, 0);
+    while (testing::ProgramRuns(pid) && CheckpointSteps(checkpoint) < after)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay(draw)));
+    const int steps = CheckpointSteps(checkpoint);
+    // A run that ended before its kill has nothing left to resume.
+    if (!testing::KillProgram(pid)) break;
+    ++kills;
+    if (!fs::exists(run)) continue;  // killed before it made its directory
+    ExpectEveryFileWhole(
+        run, "killed after step " + std::to_string(steps) + " or later");
+  }
+  EXPECT_GE(kills, 1);
+  ASSERT_EQ(RunApp(Flags(kSteps, run), log), 0) << ReadText(log);
+  ExpectEveryFileWhole(run, "after the last run");
+  EXPECT_NE(ReadText(log).find("resuming from " + checkpoint + " after step"),
+            std::string::npos)
+      << ReadText(log);
+  EXPECT_TRUE(ReadText(weights) == expected_weights)
+      << weights << " differs from the uninterrupted run's";
+  EXPECT_EQ(LogRowsWithoutTime(run + "/training_log.csv"), expected_log);
 }
 
 TEST_F(TrainCnnAppTest, MissingForestIsNamedAndExitsWithOne) {

@@ -119,7 +119,10 @@ struct GenerationSummary {
 // Scene s draws its layout from rng.Fork(s * 100000) and its image k from
 // rng.Fork(s * 100000 + 1 + k), so the files depend only on the configuration
 // and the seed, not on the number of threads. Throws posesynth::Error naming
-// the file or setting at fault.
+// the file or setting at fault. Every file is written whole or not at all
+// (a temporary renamed), a scene's scene_camera.json last: a run killed
+// part-way leaves whole files, and scenes without scene_camera.json that a
+// BopDataset refuses; running it again rewrites them all.
 GenerationSummary GenerateTrainSplit(const GeneratorConfig& config,
                                      const std::string& output_root,
                                      const Rng& rng,
