@@ -126,10 +126,10 @@ void Visualize(const Forest& forest, const BopDataset& dataset) {
       cv::Mat visible = cv::Mat::zeros(truth.label.size(), CV_8UC1);
       for (size_t i = 0; i < frame.gt.size(); ++i) {
         if (frame.gt[i].obj_id == object.obj_id) {
-          visible |= (truth.label == static_cast<uint16_t>(i + 1)) &
-                     ReadMaskImage(dataset.MaskVisibPath(
-                         FLAGS_forest_eval_split, scene_id, im_id,
-                         static_cast<int>(i)));
+          visible |=
+              (truth.label == static_cast<uint16_t>(i + 1)) &
+              dataset.LoadMaskVisib(FLAGS_forest_eval_split, scene_id, im_id,
+                                    static_cast<int>(i), truth.label.size());
         }
       }
       cv::Mat true_coordinates =

@@ -2,6 +2,7 @@
 
 // Helpers of the tests that run a posesynth program end to end.
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -76,6 +77,21 @@ inline bool KillProgram(pid_t pid) {
   int status = 0;
   if (waitpid(pid, &status, 0) != pid) return false;
   return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
+// Records the message of the last error the program logged in the file log
+// (glog's "E... ] <message>" line) as the property `key` of the running
+// test, in its XML report (--gtest_output=xml); docs/bad_inputs.md quotes
+// them.
+inline void RecordLoggedError(const std::string& log, const std::string& key) {
+  std::stringstream text(ReadText(log));
+  std::string message;
+  for (std::string line; std::getline(text, line);) {
+    const size_t end = line.find("] ");
+    if (line.rfind("E", 0) == 0 && end != std::string::npos)
+      message = line.substr(end + 2);
+  }
+  ::testing::Test::RecordProperty(key, message);
 }
 
 // An empty directory <build>/<name>_<pid> for a test suite's files: one per

@@ -123,6 +123,16 @@ Evaluation EvaluatePoseEstimates(const BopDataset& dataset,
       }
     }
   }
+  // Nothing to evaluate gives no accuracy at all, not a table of zeros.
+  if (evaluated_keys.empty()) {
+    std::string objects;
+    for (int obj_id : options.obj_ids) {
+      objects +=
+          (objects.empty() ? " of objects " : ",") + std::to_string(obj_id);
+    }
+    throw Error(dataset.root() + "/" + options.split +
+                ": no ground-truth instance" + objects + " to evaluate");
+  }
   std::set<std::pair<int, int>> evaluated_images;
   for (const SceneTruth& scene : scenes) {
     for (const auto& image : scene.gt) {

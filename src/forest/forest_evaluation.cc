@@ -92,8 +92,8 @@ std::vector<ObjectForestAccuracy> EvaluateForest(
       for (size_t i = 0; i < frame.gt.size(); ++i) {
         if (frame.gt[i].obj_id != obj_id) continue;
         present = true;
-        const cv::Mat mask = ReadMaskImage(
-            dataset.MaskVisibPath(split, scene_id, im_id, static_cast<int>(i)));
+        const cv::Mat mask = dataset.LoadMaskVisib(
+            split, scene_id, im_id, static_cast<int>(i), frame.rgb.size());
         truth |= mask;
         visible_instance.setTo(static_cast<uint16_t>(i + 1), mask);
       }

@@ -185,12 +185,9 @@ TrainingSet BuildTrainingSet(const BopDataset& dataset,
         Rng image_rng = rng.Fork(static_cast<uint64_t>(f));
         Rng leaf_rng = image_rng.Fork(1);
         for (size_t i = 0; i < frame.gt.size(); ++i) {
-          const std::string mask_path = dataset.MaskVisibPath(
-              options.split, scene_id, im_id, static_cast<int>(i));
-          const cv::Mat mask = ReadMaskImage(mask_path);
-          if (mask.size() != frame.rgb.size()) {
-            throw Error(mask_path + ": size differs from the colour image");
-          }
+          const cv::Mat mask =
+              dataset.LoadMaskVisib(options.split, scene_id, im_id,
+                                    static_cast<int>(i), frame.rgb.size());
           any_visible |= mask;
           const auto index = object_index.find(frame.gt[i].obj_id);
           if (index == object_index.end()) continue;

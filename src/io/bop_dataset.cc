@@ -61,6 +61,19 @@ std::string BopDataset::MaskVisibPath(const std::string& split, int scene_id,
          Id6(gt_index) + ".png";
 }
 
+cv::Mat BopDataset::LoadMaskVisib(const std::string& split, int scene_id,
+                                  int im_id, int gt_index,
+                                  const cv::Size& image_size) const {
+  const std::string path = MaskVisibPath(split, scene_id, im_id, gt_index);
+  const cv::Mat mask = ReadMaskImage(path);
+  if (mask.size() != image_size) {
+    throw Error(path + " is " + SizeText(mask) + " but the image is " +
+                std::to_string(image_size.width) + "x" +
+                std::to_string(image_size.height));
+  }
+  return mask;
+}
+
 std::string BopDataset::ModelPath(int obj_id) const {
   return root_ + "/models/obj_" + Id6(obj_id) + ".ply";
 }
@@ -79,6 +92,11 @@ std::vector<int> BopDataset::SceneIds(const std::string& split) const {
   for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     if (entry.is_directory() && IsNumber(name)) ids.push_back(std::stoi(name));
+  }
+  if (ids.empty()) {
+    throw Error(dir +
+                ": split directory holds no scene (no <scene_id>/ "
+                "directory)");
   }
   std::sort(ids.begin(), ids.end());
   return ids;

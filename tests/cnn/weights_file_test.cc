@@ -42,5 +42,36 @@ TEST(WeightsFileTest, RefusesMoreParametersThanTheFileHolds) {
   }
 }
 
+// The parameters of one architecture under the header of another (conv1
+// of 3 where the weights were made with 4) are refused with both counts.
+TEST(WeightsFileTest, RefusesTheParametersOfAnotherArchitecture) {
+  CnnArchitecture made;
+  made.input_size_px = 16;
+  made.conv1 = 4;
+  made.conv2 = made.conv3 = made.conv4 = made.fc1 = made.fc2 = 3;
+  WeightsBlock block;
+  block.header.architecture = made;
+  block.parameters.assign(made.NumParameters(), 0.5f);
+  std::stringstream written;
+  WriteWeights(written, block);
+  std::string bytes = written.str();
+  const int32_t conv1 = 3;  // after magic, version, channels and input size
+  bytes.replace(8 + 4 + 4 + 4, sizeof(conv1),
+                reinterpret_cast<const char*>(&conv1), sizeof(conv1));
+  CnnArchitecture header = made;
+  header.conv1 = 3;
+  std::stringstream file(bytes);
+  try {
+    ReadWeights(file, "other.pscnn");
+    ADD_FAILURE() << "the weights of another architecture were read";
+  } catch (const Error& error) {
+    ::testing::Test::RecordProperty("error_message_1", error.what());
+    EXPECT_EQ(std::string(error.what()),
+              "other.pscnn: " + std::to_string(made.NumParameters()) +
+                  " parameters stored, the architecture (" + header.ToString() +
+                  ") has " + std::to_string(header.NumParameters()));
+  }
+}
+
 }  // namespace
 }  // namespace posesynth

@@ -1,7 +1,9 @@
 // End-to-end: the posesynth_estimate program on the tiny dataset and forest
 // of tiny_estimation_testing.h. It writes a BOP results CSV of rotations and
 // translations, an overlay per frame, the same estimates however the frames
-// are split into shards, and names a missing forest.
+// are split into shards, and names a missing forest; each malformed input
+// of BadInputsAreNamedAndExitWithOne ends it with exit code 1 and a message
+// naming the file and the problem, and no results.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,12 +12,16 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <opencv2/imgcodecs.hpp>
+#include <regex>
 #include <string>
 #include <vector>
 
 #include "../app_testing.h"
 #include "posesynth/io/bop_results.h"
+#include "posesynth/io/image_io.h"
 #include "tiny_estimation_testing.h"
 
 namespace posesynth {
@@ -148,6 +154,142 @@ TEST_F(EstimateAppTest, AnObjectIdThatIsNotAnIntegerIsNamedAndExitsWithOne) {
                         "' is not an integer id"),
               std::string::npos)
         << text;
+  }
+}
+
+// Replaces the first match of the regular expression from in the file at
+// path with to.
+void EditFile(const std::string& path, const std::string& from,
+              const std::string& to) {
+  const std::string text = ReadText(path);
+  const std::string edited = std::regex_replace(
+      text, std::regex(from), to, std::regex_constants::format_first_only);
+  ASSERT_NE(edited, text) << from << " not in " << path;
+  std::ofstream(path, std::ios::trunc) << edited;
+}
+
+// The first share of the file at path, in its place.
+void Truncate(const std::string& path, double share) {
+  const std::string text = ReadText(path);
+  std::ofstream(path, std::ios::binary | std::ios::trunc)
+      << text.substr(0, static_cast<size_t>(share * text.size()));
+}
+
+TEST_F(EstimateAppTest, BadInputsAreNamedAndExitWithOne) {
+  struct BadInput {
+    std::string name;
+    // Spoils the copy of the dataset (root) and the forest (forest).
+    std::function<void(const std::string& root, const std::string& forest)>
+        spoil;
+    std::string flags;    // added to Flags()
+    std::string message;  // after "posesynth_estimate: "; <root> replaced
+  };
+  const std::string scene = "/test/000000";
+  const std::vector<BadInput> cases = {
+      {"depth_8_bit",
+       [&](const std::string& root, const std::string&) {
+         cv::imwrite(root + scene + "/depth/000000.png",
+                     cv::Mat(120, 160, CV_8UC1, cv::Scalar(9)));
+       },
+       "",
+       "<root>" + scene +
+           "/depth/000000.png: depth image has 1 channel(s) of "
+           "8-bit, expected 1 channel of 16-bit"},
+      {"depth_of_another_size",
+       [&](const std::string& root, const std::string&) {
+         cv::imwrite(root + scene + "/depth/000000.png",
+                     cv::Mat(60, 80, CV_16UC1, cv::Scalar(9000)));
+       },
+       "",
+       "<root>" + scene + "/rgb/000000.png is 160x120 but <root>" + scene +
+           "/depth/000000.png is 80x60"},
+      {"rgb_truncated",
+       [&](const std::string& root, const std::string&) {
+         Truncate(root + scene + "/rgb/000000.png", 0.5);
+       },
+       "", "<root>" + scene + "/rgb/000000.png: colour image unreadable"},
+      {"depth_scale_zero",
+       [&](const std::string& root, const std::string&) {
+         EditFile(root + scene + "/scene_camera.json",
+                  "\"depth_scale\":[0-9.e-]+", "\"depth_scale\":0");
+       },
+       "", "<root>" + scene + "/scene_camera.json: image 0: 'depth_scale'"},
+      {"camera_fx_zero",
+       [&](const std::string& root, const std::string&) {
+         EditFile(root + scene + "/scene_camera.json", "\"cam_K\":\\[[^,]*,",
+                  "\"cam_K\":[0,");
+       },
+       "", "<root>" + scene + "/scene_camera.json: image 0"},
+      {"rotation_that_is_not_one",
+       [&](const std::string& root, const std::string&) {
+         EditFile(root + scene + "/scene_gt.json", "\"cam_R_m2c\":\\[[^,]*,",
+                  "\"cam_R_m2c\":[2,");
+       },
+       "", "<root>" + scene + "/scene_gt.json: image 0, instance 0"},
+      {"scene_without_camera_file",
+       [&](const std::string& root, const std::string&) {
+         fs::remove(root + scene + "/scene_camera.json");
+       },
+       "", "<root>" + scene + "/scene_camera.json: file missing"},
+      {"empty_model",
+       [&](const std::string& root, const std::string&) {
+         std::ofstream(root + "/models/obj_000005.ply", std::ios::trunc);
+       },
+       "", "<root>/models/obj_000005.ply"},
+      {"missing_model",
+       [&](const std::string& root, const std::string&) {
+         fs::remove(root + "/models/obj_000005.ply");
+       },
+       "", "<root>/models/obj_000005.ply: mesh file missing"},
+      {"empty_split",
+       [&](const std::string& root, const std::string&) {
+         fs::remove_all(root + "/test");
+         fs::create_directories(root + "/test");
+       },
+       "", "<root>/test: split directory holds no scene"},
+      {"truncated_forest",
+       [&](const std::string&, const std::string& forest) {
+         Truncate(forest, 0.5);
+       },
+       "", "<forest>: forest file is truncated"},
+      {"object_the_dataset_does_not_know", nullptr, " --objects=1",
+       "<root>/models/models_info.json: object 1 missing"},
+      {"truncated_cnn_weights",
+       [&](const std::string& root, const std::string&) {
+         std::ofstream(root + "/weights.pscnn") << "PSCNNWTS";
+       },
+       " --energy=cnn --cnn_weights=<root>/weights.pscnn",
+       "<root>/weights.pscnn: truncated weights"},
+  };
+  for (const BadInput& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string root = *dir_ + "/bad_" + c.name;
+    const std::string forest = root + "/forest.bin";
+    fs::remove_all(root);
+    fs::copy(*dir_ + "/dataset", root, fs::copy_options::recursive);
+    fs::copy_file(*dir_ + "/forest.bin", forest);
+    if (c.spoil) c.spoil(root, forest);
+    const auto place = [&](std::string text) {
+      for (const auto& [key, value] :
+           {std::pair<std::string, std::string>{"<root>", root},
+            {"<forest>", forest}}) {
+        for (size_t at; (at = text.find(key)) != std::string::npos;)
+          text.replace(at, key.size(), value);
+      }
+      return text;
+    };
+    const std::string output = root + "/results.csv";
+    const std::string log = root + "/log.txt";
+    EXPECT_EQ(RunApp(Flags() + " --dataset=" + root + " --forest=" + forest +
+                         place(c.flags) + " --output=" + output,
+                     log),
+              1)
+        << ReadText(log);
+    testing::RecordLoggedError(log, "error_message_" + c.name);
+    EXPECT_NE(ReadText(log).find("posesynth_estimate: " + place(c.message)),
+              std::string::npos)
+        << ReadText(log);
+    EXPECT_FALSE(fs::exists(output));
   }
 }
 

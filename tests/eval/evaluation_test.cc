@@ -152,6 +152,43 @@ TEST(EvaluationTest, RejectsScenesAndObjectsTheDatasetLacks) {
   }
 }
 
+// A split without scenes, or scenes without an instance of the objects,
+// is refused rather than evaluated as a table of nothing.
+TEST(EvaluationTest, RefusesToEvaluateNothing) {
+  const fs::path root = fs::path(::testing::TempDir()) / "evaluation_nothing";
+  fs::remove_all(root);
+  fs::create_directories(root / "test");
+  try {
+    EvaluatePoseEstimates(BopDataset(root.string()), {}, EvaluationOptions());
+    FAIL() << "no error for a split without scenes";
+  } catch (const Error& error) {
+    EXPECT_EQ(std::string(error.what()),
+              root.string() +
+                  "/test: split directory holds no scene (no <scene_id>/ "
+                  "directory)");
+  }
+  // Scene 2 of LM-O without any annotation left.
+  const fs::path scene = root / "test" / "000002";
+  fs::create_directories(scene);
+  fs::create_directories(root / "models");
+  fs::copy_file(fs::path(kLmoRoot) / "models" / "models_info.json",
+                root / "models" / "models_info.json");
+  fs::copy_file(fs::path(kLmoRoot) / "test" / "000002" / "scene_camera.json",
+                scene / "scene_camera.json");
+  std::ofstream(scene / "scene_gt.json") << "{}\n";
+  EvaluationOptions options;
+  options.obj_ids = {1, 5};
+  try {
+    EvaluatePoseEstimates(BopDataset(root.string()), {}, options);
+    FAIL() << "no error for a split without instances";
+  } catch (const Error& error) {
+    EXPECT_EQ(std::string(error.what()),
+              root.string() +
+                  "/test: no ground-truth instance of objects 1,5 to evaluate");
+  }
+  fs::remove_all(root);
+}
+
 // A copy of the scene's JSON files with obj 1's model, in a temporary root.
 std::string CopyDataset(const std::string& name) {
   const fs::path root = fs::path(::testing::TempDir()) / name;

@@ -107,5 +107,41 @@ TEST(PosesynthEvalAppTest, MalformedFlagfileIsNamedAndExitsWithOne) {
       << ReadText(log);
 }
 
+TEST(PosesynthEvalAppTest, MissingFlagfileIsNamedAndExitsWithOne) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "eval_app_no_flagfile";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string log = (dir / "log.txt").string();
+  const std::string missing = (dir / "missing.flags").string();
+  EXPECT_EQ(RunApp("--flagfile=" + missing, log), 1);
+  testing::RecordLoggedError(log, "error_message_1");
+  EXPECT_NE(
+      ReadText(log).find("posesynth_eval: cannot read flagfile " + missing),
+      std::string::npos)
+      << ReadText(log);
+}
+
+// A split without scenes is named; no table of nothing is printed or
+// written.
+TEST(PosesynthEvalAppTest, EmptySplitIsNamedAndExitsWithOne) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "eval_app_empty_split";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "dataset" / "test");
+  const std::string results = (dir / "results.csv").string();
+  WriteBopResults(results, PerturbedLmoEstimates());
+  const std::string log = (dir / "log.txt").string();
+  const std::string out = (dir / "out").string();
+  EXPECT_EQ(RunApp("--dataset=" + (dir / "dataset").string() +
+                       " --results=" + results + " --out=" + out,
+                   log),
+            1);
+  testing::RecordLoggedError(log, "error_message_1");
+  EXPECT_NE(ReadText(log).find("posesynth_eval: " + (dir / "dataset").string() +
+                               "/test: split directory holds no scene"),
+            std::string::npos)
+      << ReadText(log);
+  EXPECT_FALSE(fs::exists(out + "/summary.json"));
+}
+
 }  // namespace
 }  // namespace posesynth

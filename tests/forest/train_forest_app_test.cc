@@ -186,6 +186,33 @@ TEST_F(TrainForestAppTest, RunKilledWhileTrainingLeavesAWholeForestOrNone) {
       << killed << " is not the uninterrupted run's forest";
 }
 
+// A mask_visib of another size than its frame, in the training split (no
+// forest is written) or in the evaluation split: named, exit code 1.
+TEST_F(TrainForestAppTest, MaskOfAnotherSizeIsNamedAndExitsWithOne) {
+  for (const std::string split : {"train", "test"}) {
+    SCOPED_TRACE(split);
+    const std::string root = *dir_ + "/bad_mask_" + split;
+    fs::remove_all(root);
+    fs::copy(*dir_ + "/dataset", root, fs::copy_options::recursive);
+    const std::string mask = BopDataset(root).MaskVisibPath(split, 0, 0, 0);
+    WriteMaskImage(mask, cv::Mat(60, 80, CV_8UC1, cv::Scalar(255)));
+    const std::string forest = root + "/forest.bin";
+    const std::string log = root + "/log.txt";
+    EXPECT_EQ(RunApp(Flags() + " --forest_dataset=" + root +
+                         " --forest_output=" + forest,
+                     log),
+              1);
+    testing::RecordLoggedError(log, "error_message_" + split);
+    EXPECT_NE(ReadText(log).find("posesynth_train_forest: " + mask +
+                                 " is 80x60 but the image is 160x120"),
+              std::string::npos)
+        << ReadText(log);
+    if (split == "train") {
+      EXPECT_FALSE(fs::exists(forest));
+    }
+  }
+}
+
 TEST_F(TrainForestAppTest, MissingDatasetIsNamedAndExitsWithOne) {
   const std::string log = *dir_ + "/log_missing.txt";
   EXPECT_EQ(

@@ -172,5 +172,61 @@ TEST(BopDatasetTest, InconsistentSceneFilesNameBothFiles) {
       {"train", "split directory missing"});
 }
 
+TEST(BopDatasetTest, MaskOfAnotherSizeIsNamed) {
+  const io_testing::TempDir dir("bop_dataset_mask");
+  const BopDataset dataset(dir.path());
+  const std::string mask = dataset.MaskVisibPath("test", 1, 0, 0);
+  WriteMaskImage(mask, cv::Mat(24, 32, CV_8UC1, cv::Scalar(255)));
+  EXPECT_EQ(dataset.LoadMaskVisib("test", 1, 0, 0, cv::Size(32, 24)).size(),
+            cv::Size(32, 24));
+  io_testing::ExpectErrorContains(
+      [&] { dataset.LoadMaskVisib("test", 1, 0, 0, cv::Size(64, 48)); },
+      {mask + " is 32x24 but the image is 64x48"});
+  io_testing::ExpectErrorContains(
+      [&] { dataset.LoadMaskVisib("test", 1, 0, 1, cv::Size(32, 24)); },
+      {dataset.MaskVisibPath("test", 1, 0, 1), "missing"});
+}
+
+// A scene directory without scene_camera.json (what a generator killed
+// before it wrote the scene's JSON files leaves) is refused, never read as a
+// scene without ground truth.
+TEST(BopDatasetTest, SceneWithoutItsCameraFileIsRefused) {
+  const io_testing::TempDir dir("bop_dataset_half_scene");
+  const std::string scene = dir.path() + "/test/000001";
+  WriteSceneGroundTruth(scene + "/scene_gt.json",
+                        {{0, {GroundTruthInstance{3, Pose()}}}});
+  WriteColorImage(scene + "/rgb/000000.png",
+                  cv::Mat(24, 32, CV_8UC3, cv::Scalar(1, 2, 3)));
+  const BopDataset dataset(dir.path());
+  EXPECT_EQ(dataset.SceneIds("test"), std::vector<int>{1});
+  io_testing::ExpectErrorContains([&] { dataset.ImageIds("test", 1); },
+                                  {scene + "/scene_camera.json: file missing"});
+}
+
+// An empty split (a directory without scene directories) is named, not
+// handed on as zero frames to estimate or evaluate.
+TEST(BopDatasetTest, SplitWithoutScenesIsRefused) {
+  const io_testing::TempDir dir("bop_dataset_empty_split");
+  std::filesystem::create_directories(dir.path() + "/test/rgb");
+  io_testing::ExpectErrorContains(
+      [&] { BopDataset(dir.path()).SceneIds("test"); },
+      {dir.path() + "/test: split directory holds no scene"});
+}
+
+TEST(BopDatasetTest, EmptyModelFileIsNamed) {
+  const io_testing::TempDir dir("bop_dataset_empty_model");
+  io_testing::WriteFile(dir.path() + "/models/models_info.json",
+                        R"({"3": {"diameter": 100, "min_x": 0, "min_y": 0,
+                        "min_z": 0, "size_x": 1, "size_y": 1, "size_z": 1}})");
+  const BopDataset dataset(dir.path());
+  io_testing::ExpectErrorContains([&] { dataset.LoadModel(3); },
+                                  {dataset.ModelPath(3), "missing"});
+  io_testing::WriteFile(dataset.ModelPath(3), "");
+  io_testing::ExpectErrorContains([&] { dataset.LoadModel(3); },
+                                  {dataset.ModelPath(3)});
+  io_testing::ExpectErrorContains([&] { dataset.LoadModel(4); },
+                                  {"models_info.json", "object 4"});
+}
+
 }  // namespace
 }  // namespace posesynth

@@ -39,6 +39,20 @@ void ExpectErrorContains(const std::function<void()>& call,
     call();
   } catch (const Error& e) {
     const std::string message = e.what();
+    // Each message in the test's XML report (--gtest_output=xml), as
+    // error_message_1, _2, ...: docs/bad_inputs.md quotes them.
+    static std::string test;
+    static int count = 0;
+    const ::testing::TestInfo* info =
+        ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::string name =
+        info ? std::string(info->test_suite_name()) + "." + info->name() : "";
+    if (name != test) {
+      test = name;
+      count = 0;
+    }
+    ::testing::Test::RecordProperty("error_message_" + std::to_string(++count),
+                                    message);
     for (const std::string& part : parts) {
       EXPECT_NE(message.find(part), std::string::npos)
           << "message \"" << message << "\" lacks \"" << part << "\"";

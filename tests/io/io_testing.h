@@ -24,7 +24,8 @@ class TempDir {
 void WriteFile(const std::string& path, const std::string& content);
 
 // Expects `call` to throw posesynth::Error whose message contains every one of
-// `parts`.
+// `parts`, and records the message as a property of the test
+// (error_message_<n>, in the XML report).
 void ExpectErrorContains(const std::function<void()>& call,
                          const std::vector<std::string>& parts);
 

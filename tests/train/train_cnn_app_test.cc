@@ -230,5 +230,20 @@ TEST_F(TrainCnnAppTest, MissingForestIsNamedAndExitsWithOne) {
   EXPECT_NE(ReadText(log).find(missing), std::string::npos) << ReadText(log);
 }
 
+// A checkpoint written by a network of other widths is named with both
+// architectures, not loaded into this one.
+TEST_F(TrainCnnAppTest, CheckpointOfAnotherArchitectureIsNamedAndExitsWithOne) {
+  const std::string run = *dir_ + "/other_architecture";
+  const std::string log = *dir_ + "/other_architecture_log.txt";
+  ASSERT_EQ(RunApp(Flags(1, run), log), 0) << ReadText(log);
+  EXPECT_EQ(RunApp(Flags(2, run) + " --cnn_fc2=7", log), 1);
+  testing::RecordLoggedError(log, "error_message_1");
+  EXPECT_NE(ReadText(log).find("posesynth_train_cnn: " + run +
+                               "/checkpoint.pstrain: checkpoint of "
+                               "architecture "),
+            std::string::npos)
+      << ReadText(log);
+}
+
 }  // namespace
 }  // namespace posesynth

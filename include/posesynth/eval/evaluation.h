@@ -38,7 +38,8 @@ struct Evaluation {
 // the models_eval/ meshes (LoadEvalModel); within each image and object the
 // estimates are matched to instances by MatchEstimatesToInstances. Throws
 // posesynth::Error naming the file at fault, or the scene or object of the
-// options that the dataset does not have.
+// options that the dataset does not have, and when there is nothing to
+// evaluate (a split without scenes, or without an instance of the objects).
 Evaluation EvaluatePoseEstimates(const BopDataset& dataset,
                                  const std::vector<PoseEstimate>& estimates,
                                  const EvaluationOptions& options);

@@ -57,10 +57,16 @@ class BopDataset {
   // gt_index-th instance of scene_gt.json's entry for im_id.
   std::string MaskVisibPath(const std::string& split, int scene_id, int im_id,
                             int gt_index) const;
+  // The mask of MaskVisibPath, which must be image_size (the frame's);
+  // throws posesynth::Error naming the file otherwise.
+  cv::Mat LoadMaskVisib(const std::string& split, int scene_id, int im_id,
+                        int gt_index, const cv::Size& image_size) const;
   std::string ModelPath(int obj_id) const;      // models/obj_XXXXXX.ply
   std::string EvalModelPath(int obj_id) const;  // models_eval/ if present
 
-  std::vector<int> SceneIds(const std::string& split) const;  // sorted
+  // Sorted; throws posesynth::Error when the split directory is missing or
+  // holds no scene, which no program can use.
+  std::vector<int> SceneIds(const std::string& split) const;
   std::vector<int> ImageIds(const std::string& split, int scene_id) const;
 
   // Reads the scene's JSON files (cached) and the frame's images. Throws
