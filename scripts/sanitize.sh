@@ -23,6 +23,8 @@ case "${mode}" in
              posesynth_forest_tests app_posesynth_eval)
     select=(-L "^(core|io|eval|forest)$")
     export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1"
+    # Leaks inside Mesa's libOSMesa only (the file says why).
+    export LSAN_OPTIONS="suppressions=${PWD}/scripts/lsan.supp:print_suppressions=0"
     export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
     ;;
   thread)
