@@ -8,7 +8,9 @@
 #include <glog/logging.h>
 
 #include <string>
+#include <vector>
 
+#include "posesynth/core/error.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/neighbourhood_consensus.h"
 
@@ -45,6 +47,22 @@ inline Forest LoadForestWithFlags(const std::string& path) {
   LOG(INFO) << "forest " << path << " predicts with "
             << forest.neighbourhood_consensus().ToString();
   return forest;
+}
+
+// Throws posesynth::Error naming the forest file unless the forest was
+// trained for every object of obj_ids.
+inline void CheckForestKnows(const Forest& forest, const std::string& path,
+                             const std::vector<int>& obj_ids) {
+  for (int obj_id : obj_ids) {
+    bool known = false;
+    for (const ForestObject& object : forest.objects()) {
+      known = known || object.obj_id == obj_id;
+    }
+    if (!known) {
+      throw Error(path + ": the forest was not trained for object " +
+                  std::to_string(obj_id));
+    }
+  }
 }
 
 }  // namespace posesynth

@@ -82,6 +82,7 @@ int Run() {
       obj_ids.push_back(object.obj_id);
     }
   }
+  CheckForestKnows(forest, FLAGS_forest, obj_ids);
   std::map<int, ObjectModel> models, eval_models;
   std::map<int, std::unique_ptr<PoseErrors>> errors;
   for (const int obj_id : obj_ids) {

@@ -18,11 +18,11 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -32,6 +32,7 @@
 #include "estimate_flags.h"
 #include "forest_flags.h"
 #include "posesynth/cnn/torch_runtime.h"
+#include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/parallel_for.h"
 #include "posesynth/core/progress_bar.h"
@@ -109,6 +110,7 @@ int Run() {
   const std::set<int> wanted(obj_ids.begin(), obj_ids.end());
   std::map<int, ObjectModel> models;
   for (int obj_id : obj_ids) models.emplace(obj_id, dataset.LoadModel(obj_id));
+  CheckForestKnows(forest, FLAGS_forest, obj_ids);
   const EnergyFactoryConfig energy_config = EnergyConfigFromFlags();
   const PoseEstimatorConfig estimator_config = EstimatorConfigFromFlags();
   // --energy=oracle, a diagnostic: the truth's error as the energy
@@ -262,8 +264,7 @@ int Run() {
   });
 
   std::vector<PoseEstimate> estimates;
-  std::ofstream timing(FLAGS_output + ".timing.csv");
-  if (!timing) throw Error(FLAGS_output + ".timing.csv: cannot write");
+  std::ostringstream timing;
   timing << "scene_id,im_id,obj_id,energy,forest_s,hypotheses_s,scoring_s,"
             "refinement_s,hypothesis_attempts,energy_evaluations,renders,"
             "search_evaluations,search_renders\n";
@@ -287,6 +288,7 @@ int Run() {
       evaluations.push_back(static_cast<double>(r.stats.energy_evaluations));
     }
   }
+  WriteFileAtomically(FLAGS_output + ".timing.csv", timing.str());
   WriteBopResults(FLAGS_output, estimates);
 
   LOG(INFO) << estimates.size() << " estimates written to " << FLAGS_output

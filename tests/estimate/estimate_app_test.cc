@@ -290,6 +290,16 @@ TEST_F(EstimateAppTest, BadInputsAreNamedAndExitWithOne) {
        "", "<forest>: forest file is truncated"},
       {"object_the_dataset_does_not_know", nullptr, " --objects=1",
        "<root>/models/models_info.json: object 1 missing"},
+      // Object 1 added to the dataset (a copy of 5), not to the forest:
+      // refused before any frame, naming the forest file.
+      {"object_the_forest_does_not_know",
+       [&](const std::string& root, const std::string&) {
+         EditFile(root + "/models/models_info.json",
+                  "\"5\"(\\s*:\\s*\\{[^}]*\\})", "\"1\"$1, \"5\"$1");
+         fs::copy_file(root + "/models/obj_000005.ply",
+                       root + "/models/obj_000001.ply");
+       },
+       " --objects=1", "<forest>: the forest was not trained for object 1"},
       {"truncated_cnn_weights",
        [&](const std::string& root, const std::string&) {
          std::ofstream(root + "/weights.pscnn") << "PSCNNWTS";

@@ -68,7 +68,7 @@ void ValidateBrachmannWeight(double weight);
 void WriteWeights(std::ostream& out, const WeightsBlock& block);
 WeightsBlock ReadWeights(std::istream& in, const std::string& name);
 
-// Whole files; the write goes to path + ".tmp" and is renamed onto path, so
+// Whole files; the write goes to path + ".partial" and is renamed onto path, so
 // that a reader never sees half a file.
 void WriteWeightsFile(const std::string& path, const WeightsBlock& block);
 WeightsBlock ReadWeightsFile(const std::string& path);

@@ -48,8 +48,8 @@ struct TrainingState {
 // doubles for each of saturated_share, gradient_norm, step_norm), the
 // current and the best weights as WriteWeights blocks, "PSEND". Version 1
 // (rows of int32 step + six doubles, without the diagnostics) still reads.
-// Written to path + ".tmp" and renamed onto path (atomic on POSIX), so a run
-// killed while writing leaves the previous checkpoint intact.
+// Written to path + ".partial" and renamed onto path (atomic on POSIX), so a
+// run killed while writing leaves the previous checkpoint intact.
 void WriteCheckpoint(const std::string& path, const TrainingState& state);
 // Throws posesynth::Error naming the file for a missing, foreign, truncated
 // or inconsistent checkpoint.
