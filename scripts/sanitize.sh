@@ -33,7 +33,15 @@ case "${mode}" in
     targets=(posesynth_io_tests posesynth_render_tests posesynth_forest_tests
              posesynth_synth_tests posesynth_estimate_tests)
     select=(-R "ConcurrentLoadsShareOneCache|TwoRenderersInTwoThreads|RenderersSharingAThread|TrainingDependsOnTheSeedNotOnTheThreads|TrainsSavesAndVisualisesBesideTheTruth|IsDeterministicForASeedWhateverTheThreads|WritesRigidPosesAndAnOverlayPerFrame|ShardsConcatenateToTheSingleRun")
-    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
+    # Reports inside uninstrumented libraries only (the file says why), and
+    # libomp's barriers made visible through LLVM's Archer.
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=${PWD}/scripts/tsan.supp"
+    archer=$(ls /usr/lib/llvm-*/lib/libarcher.so 2>/dev/null | head -n 1)
+    if [[ -z "${archer}" ]]; then
+      echo "sanitize.sh: LLVM's libarcher.so (package libomp-dev) is missing" >&2
+      exit 1
+    fi
+    export OMP_TOOL_LIBRARIES="${archer}"
     ;;
   *)
     echo "usage: scripts/sanitize.sh [thread]" >&2
