@@ -18,9 +18,10 @@ packages=(
   mate-backgrounds mypaint-data-extras
 )
 if [ "${1:-}" = "--sanitizers" ]; then
-  # clang-14 with libclang_rt (libFuzzer, ASan, UBSan, TSan) and
-  # llvm-symbolizer for the sanitizers' stack traces.
-  packages+=(clang libclang-rt-dev llvm)
+  # clang-14 with libclang_rt (libFuzzer, ASan, UBSan, TSan),
+  # llvm-symbolizer for the sanitizers' stack traces, and LLVM's OpenMP with
+  # its Archer tool (libarcher.so: libomp's barriers seen by TSan).
+  packages+=(clang libclang-rt-dev llvm libomp-dev)
 elif [ $# -gt 0 ]; then
   echo "usage: scripts/install_deps.sh [--sanitizers]" >&2
   exit 2
