@@ -308,7 +308,11 @@ int Run() {
   row("total (ms)", total_s, 1e3);
   row("energy evaluations", evaluations, 1.0);
 
-  if (FLAGS_report_accuracy) {
+  if (FLAGS_report_accuracy && estimates.empty() && failures.empty()) {
+    // A shard, or frames, without an annotated instance of the objects.
+    LOG(WARNING) << "no annotated instance of the objects in these frames: "
+                    "no accuracy to report";
+  } else if (FLAGS_report_accuracy) {
     // Percent correct per object and per 10% occlusion bin (Krull et al.
     // 2015, Sec. 4.1 and Fig. 5) over this run's frames, as posesynth_eval
     // reports it; an instance without estimate is wrong.

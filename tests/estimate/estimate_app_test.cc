@@ -339,5 +339,27 @@ TEST_F(EstimateAppTest, BadInputsAreNamedAndExitWithOne) {
   }
 }
 
+// Frames without an annotated instance of the objects (e.g. one shard of a
+// split) are no error: the results hold no row and no accuracy is printed.
+TEST_F(EstimateAppTest, FramesWithoutInstancesOfTheObjectsGiveNoRows) {
+  const std::string root = *dir_ + "/no_instances";
+  fs::remove_all(root);
+  fs::copy(*dir_ + "/dataset", root, fs::copy_options::recursive);
+  for (int image = 0; image < *num_instances_; ++image) {  // one each
+    EditFile(root + "/test/000000/scene_gt.json", "\"obj_id\":\\s*5",
+             "\"obj_id\": 1");
+  }
+  const std::string output = root + "/results.csv";
+  const std::string log = root + "/log.txt";
+  ASSERT_EQ(RunApp(Flags() + " --dataset=" + root + " --output=" + output, log),
+            0)
+      << ReadText(log);
+  EXPECT_TRUE(ReadBopResults(output).empty());
+  EXPECT_NE(ReadText(log).find("no annotated instance of the objects"),
+            std::string::npos)
+      << ReadText(log);
+  EXPECT_EQ(ReadText(log).find("all instances"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace posesynth
