@@ -85,6 +85,11 @@ DEFINE_double(cnn_truth_spread_rotation_rad, 0.05,
               "rotation sigma of the truth's spread");
 DEFINE_double(cnn_truth_spread_translation_mm, 5.0,
               "translation sigma of the truth's spread");
+DEFINE_int32(cnn_search_negatives, 0,
+             "the search's wrong poses (the refined estimate, then the "
+             "hypotheses by energy) added per step as negatives of the "
+             "truth's likelihood among them (posesynth's; docs/cnn_energy.md); "
+             "0: the paper's chain samples only");
 DEFINE_int32(cnn_metropolis_steps, 130, "Metropolis steps (Sec. 3.4)");
 DEFINE_int32(cnn_burn_in, 30, "discarded first steps (Sec. 3.4)");
 DEFINE_double(cnn_sigma_rotation_rad, 0.02, "proposal Euler-vector sigma");
@@ -263,14 +268,30 @@ int Run() {
   int failed_inferences = 0;
   // Sec. 3.4: the chain starts at the inference result with the current
   // weights; an image without any hypothesis starts at its ground truth.
+  // With --cnn_search_negatives the search's wrong poses come along: the
+  // estimate, then the hypotheses lowest energy first, that the criterion
+  // calls wrong.
   auto initializer = [&](int example, Rng& rng) {
-    try {
-      return estimator.Estimate(train_images[example].observation, rng)
-          .estimate.pose;
-    } catch (const Error&) {
+    const StoredInstance& image = train_images[example];
+    MaximumLikelihoodTrainer::ChainStart start{image.truth, {}};
+    const std::vector<ScoredPose> hypotheses =
+        estimator.ScoredHypotheses(image.observation, rng);
+    if (hypotheses.empty()) {
       ++failed_inferences;
-      return train_images[example].truth;
+      return start;
     }
+    start.pose = estimator.Refine(image.observation, hypotheses, rng).pose;
+    const size_t wanted = static_cast<size_t>(FLAGS_cnn_search_negatives);
+    auto add_if_wrong = [&](const Pose& pose) {
+      if (start.wrong_candidates.size() < wanted &&
+          !image.object->errors->IsCorrect(pose, image.truth)) {
+        start.wrong_candidates.push_back(pose);
+      }
+    };
+    add_if_wrong(start.pose);
+    for (const ScoredPose& hypothesis : hypotheses)
+      add_if_wrong(hypothesis.pose);
+    return start;
   };
   auto validator = [&]() {
     int correct = 0;
@@ -304,6 +325,7 @@ int Run() {
   config.schedule.steps_per_cycle = FLAGS_cnn_rate_cycle_steps;
   config.step_rule = ParseStepRule(FLAGS_cnn_step_rule);
   config.truth_spread.count = FLAGS_cnn_truth_spread_count;
+  config.search_negatives = FLAGS_cnn_search_negatives;
   config.truth_spread.sigmas = {FLAGS_cnn_truth_spread_rotation_rad,
                                 FLAGS_cnn_truth_spread_translation_mm};
   config.num_steps = FLAGS_cnn_steps;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <numeric>
 #include <sstream>
@@ -60,6 +61,33 @@ LikelihoodGradientBatch MakeLikelihoodGradientBatch(
   return batch;
 }
 
+LikelihoodGradientBatch MakeSearchLikelihoodBatch(
+    const Pose& ground_truth, const std::vector<Pose>& wrong_candidates,
+    const std::vector<double>& energies, double* truth_share) {
+  if (energies.size() != wrong_candidates.size() + 1) {
+    throw Error("MakeSearchLikelihoodBatch: " +
+                std::to_string(energies.size()) + " energies for " +
+                std::to_string(wrong_candidates.size() + 1) + " poses");
+  }
+  // softmax(-E), shifted by the lowest energy so that no exp overflows.
+  const double lowest = *std::min_element(energies.begin(), energies.end());
+  std::vector<double> share(energies.size());
+  double total = 0.0;
+  for (size_t k = 0; k < energies.size(); ++k) {
+    share[k] = std::exp(lowest - energies[k]);
+    total += share[k];
+  }
+  LikelihoodGradientBatch batch;
+  batch.poses.push_back(ground_truth);
+  batch.weights.push_back(1.0 - share[0] / total);
+  for (size_t k = 0; k < wrong_candidates.size(); ++k) {
+    batch.poses.push_back(wrong_candidates[k]);
+    batch.weights.push_back(-share[k + 1] / total);
+  }
+  if (truth_share) *truth_share = share[0] / total;
+  return batch;
+}
+
 MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
     const TrainerConfig& config, EnergyNetwork& network,
     std::vector<TrainingExample> examples, ChainInitializer initializer,
@@ -72,6 +100,9 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
       sampler_(config.metropolis) {
   config.schedule.Validate();
   if (examples_.empty()) throw Error("MaximumLikelihoodTrainer: no examples");
+  if (config.search_negatives < 0) {
+    throw Error("MaximumLikelihoodTrainer: search_negatives must be >= 0");
+  }
   if (config.truth_spread.count < 1) {
     throw Error("MaximumLikelihoodTrainer: truth_spread.count must be >= 1");
   }
@@ -84,7 +115,7 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
 
 TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   const TrainingExample& training = examples_.at(example);
-  const Pose start = initializer_(example, rng);
+  const ChainStart start = initializer_(example, rng);
   auto fixed = [&training](const Pose& pose) {
     return training.fixed_energy ? training.fixed_energy({pose})[0] : 0.0;
   };
@@ -92,17 +123,40 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
       [&](const Pose& pose) {
         return network_.Forward(training.make_input({pose}))[0] + fixed(pose);
       },
-      start, rng);
+      start.pose, rng);
   std::vector<Pose> positives = {training.ground_truth};
   const MetropolisProposal spread(config_.truth_spread.sigmas);
   for (int p = 1; p < config_.truth_spread.count; ++p) {
     positives.push_back(spread.Propose(training.ground_truth, rng));
   }
-  const LikelihoodGradientBatch batch =
+  LikelihoodGradientBatch batch =
       MakeLikelihoodGradientBatch(positives, chain.samples);
-  const CnnInput input = training.make_input(batch.poses);
   TrainingLogRow row;
   row.step = step;
+  const size_t num_wrong =
+      std::min(start.wrong_candidates.size(),
+               static_cast<size_t>(config_.search_negatives));
+  if (num_wrong > 0) {
+    const std::vector<Pose> wrong(start.wrong_candidates.begin(),
+                                  start.wrong_candidates.begin() + num_wrong);
+    std::vector<Pose> scored = {training.ground_truth};
+    scored.insert(scored.end(), wrong.begin(), wrong.end());
+    std::vector<double> energies =
+        network_.Forward(training.make_input(scored));
+    if (training.fixed_energy) {
+      const std::vector<double> fixed_part = training.fixed_energy(scored);
+      for (size_t k = 0; k < energies.size(); ++k) energies[k] += fixed_part[k];
+    }
+    const LikelihoodGradientBatch search = MakeSearchLikelihoodBatch(
+        training.ground_truth, wrong, energies, &row.search_truth_share);
+    // poses[0] of both batches is H_gt: its weights add.
+    batch.weights[0] += search.weights[0];
+    batch.poses.insert(batch.poses.end(), search.poses.begin() + 1,
+                       search.poses.end());
+    batch.weights.insert(batch.weights.end(), search.weights.begin() + 1,
+                         search.weights.end());
+  }
+  const CnnInput input = training.make_input(batch.poses);
   network_.ZeroGradient();
   const std::vector<double> energies =
       network_.AccumulateGradient(input, batch.weights, &row.saturated_share);

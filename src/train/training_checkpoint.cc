@@ -13,7 +13,7 @@ namespace {
 
 constexpr char kMagic[8] = {'P', 'S', 'T', 'R', 'A', 'I', 'N', 'C'};
 constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
-constexpr uint32_t kVersion = 2;
+constexpr uint32_t kVersion = 3;
 constexpr uint32_t kMaxLayerValues = 64;
 constexpr uint32_t kMaxRows = 1u << 24;
 constexpr uint32_t kMaxRngStateBytes = 1u << 16;
@@ -67,6 +67,7 @@ void WriteCheckpoint(const std::string& path, const TrainingState& state) {
       Put(out, v);
     }
     Put(out, static_cast<int32_t>(row.validation_instances));
+    Put(out, row.search_truth_share);
     PutValues(out, row.saturated_share);
     PutValues(out, row.gradient_norm);
     PutValues(out, row.step_norm);
@@ -128,6 +129,7 @@ TrainingState ReadCheckpoint(const std::string& path) {
       *v = Get<double>(in, path, "log");
     }
     row.validation_instances = Get<int32_t>(in, path, "log");
+    if (version >= 3) row.search_truth_share = Get<double>(in, path, "log");
     row.saturated_share = GetValues(in, path);
     row.gradient_norm = GetValues(in, path);
     row.step_norm = GetValues(in, path);

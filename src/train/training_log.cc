@@ -101,7 +101,7 @@ void WriteTrainingLogCsv(const std::string& path,
   }
   for (const std::string& layer : layers) out << ",gradient_norm_" << layer;
   for (const std::string& layer : layers) out << ",step_norm_" << layer;
-  out << ",seconds\n";
+  out << ",search_truth_share,seconds\n";
   for (const TrainingLogRow& row : log) {
     out << row.step << ',' << row.energy_ground_truth << ','
         << row.mean_sample_energy << ',' << row.min_sample_energy << ','
@@ -114,6 +114,8 @@ void WriteTrainingLogCsv(const std::string& path,
     PutLayerValues(out, row.saturated_share, EnergyNetwork::kNumHiddenLayers);
     PutLayerValues(out, row.gradient_norm, EnergyNetwork::kNumLayers);
     PutLayerValues(out, row.step_norm, EnergyNetwork::kNumLayers);
+    out << ',';
+    if (row.search_truth_share >= 0.0) out << row.search_truth_share;
     out << ',' << row.seconds << '\n';
   }
   WriteFileAtomically(path, out.str());

@@ -156,7 +156,8 @@ Learning TrainAndRank(const LearningSetup& setup) {
     candidates.push_back(labelled.near_truth);
     const std::vector<double> e =
         energy.EvaluateBatch(labelled.frame.observation(), candidates);
-    return candidates[std::min_element(e.begin(), e.end()) - e.begin()];
+    return MaximumLikelihoodTrainer::ChainStart{
+        candidates[std::min_element(e.begin(), e.end()) - e.begin()], {}};
   };
   TrainerConfig config;
   config.metropolis.sigmas = {0.03, 3.0};

@@ -73,6 +73,11 @@ Pose Perturbed(const Pose& pose, double rotation_rad, double translation_mm,
   return Pose(SO3Exp(e) * pose.rotation(), pose.translation_mm() + t);
 }
 
+// A chain start at `pose` without search candidates (the paper's).
+MaximumLikelihoodTrainer::ChainStart StartAt(const Pose& pose) {
+  return {pose, {}};
+}
+
 std::vector<TrainingExample> ToyExamples(int count, uint64_t seed) {
   Rng rng(seed);
   std::vector<TrainingExample> examples;
@@ -181,7 +186,7 @@ TEST_F(MaximumLikelihoodTrainerTest, TruthSpreadDrawsItsPositivesFromTheRng) {
     config.truth_spread.count = count;
     MaximumLikelihoodTrainer trainer(
         config, network, examples,
-        [&](int i, Rng&) { return examples[i].ground_truth; },
+        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
         [&]() {
           return Validation{Accuracy(network, examples), 2};
         });
@@ -196,11 +201,132 @@ TEST_F(MaximumLikelihoodTrainerTest, TruthSpreadDrawsItsPositivesFromTheRng) {
   EnergyNetwork network(TinyArchitecture(), init);
   TrainerConfig bad = ToyConfig("", 2);
   bad.truth_spread.count = 0;
-  EXPECT_THROW(MaximumLikelihoodTrainer(
-                   bad, network, examples,
-                   [&](int i, Rng&) { return examples[i].ground_truth; },
-                   [] { return Validation{}; }),
+  EXPECT_THROW(
+      MaximumLikelihoodTrainer(
+          bad, network, examples,
+          [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
+          [] { return Validation{}; }),
+      Error);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, SearchBatchIsTheSoftmaxOverTruthAndWrong) {
+  const Pose truth;
+  const Pose a(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 0, 0));
+  const Pose b(Eigen::Matrix3d::Identity(), Eigen::Vector3d(2, 0, 0));
+  // exp(-E) = 1, 1/2, 1/2: the truth's share 1/2.
+  double share = -1.0;
+  LikelihoodGradientBatch batch = MakeSearchLikelihoodBatch(
+      truth, {a, b}, {0.0, std::log(2.0), std::log(2.0)}, &share);
+  ASSERT_EQ(batch.poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(share, 0.5);
+  EXPECT_DOUBLE_EQ(batch.weights[0], 0.5);
+  EXPECT_DOUBLE_EQ(batch.weights[1], -0.25);
+  EXPECT_DOUBLE_EQ(batch.weights[2], -0.25);
+  EXPECT_EQ(batch.poses[2].translation_mm(), b.translation_mm());
+  // Energies far apart (the paper's x1000 output) do not overflow: a truth
+  // far above a wrong candidate gets the whole push.
+  batch = MakeSearchLikelihoodBatch(truth, {a}, {5000.0, -5000.0}, &share);
+  EXPECT_EQ(share, 0.0);
+  EXPECT_EQ(batch.weights, (std::vector<double>{1.0, -1.0}));
+  // A truth far below: nothing left to learn.
+  batch = MakeSearchLikelihoodBatch(truth, {a}, {-5000.0, 5000.0}, &share);
+  EXPECT_EQ(share, 1.0);
+  EXPECT_EQ(batch.weights, (std::vector<double>{0.0, 0.0}));
+  EXPECT_THROW(MakeSearchLikelihoodBatch(truth, {a, b}, {0.0, 1.0}, &share),
                Error);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest,
+       SearchGradientEqualsFiniteDifferenceOfLoss) {
+  // L_S(theta) = E(H_gt) + ln sum_{H in {H_gt} u S} exp(-E(H)).
+  Rng rng(4);
+  EnergyNetwork network(TinyArchitecture(), rng);
+  const TrainingExample example = ToyExamples(1, 9)[0];
+  std::vector<Pose> poses = {example.ground_truth};
+  for (int k = 0; k < 5; ++k) {
+    poses.push_back(Perturbed(example.ground_truth, 1.0, 20.0, rng));
+  }
+  const CnnInput input = example.make_input(poses);
+  const std::vector<Pose> wrong(poses.begin() + 1, poses.end());
+  const LikelihoodGradientBatch batch = MakeSearchLikelihoodBatch(
+      example.ground_truth, wrong, network.Forward(input), nullptr);
+  network.ZeroGradient();
+  network.AccumulateGradient(example.make_input(batch.poses), batch.weights);
+  const std::vector<float> gradient = network.Gradient();
+  const std::vector<float> p = network.Parameters();
+  auto loss = [&](const std::vector<float>& parameters) {
+    network.SetParameters(parameters);
+    const std::vector<double> e = network.Forward(input);
+    double z = 0.0;
+    for (double energy : e) z += std::exp(e[0] - energy);
+    return std::log(z);  // = E(H_gt) + ln sum exp(-E), shifted by E(H_gt)
+  };
+  const double h = 1e-3;
+  for (size_t i = 0; i < p.size(); i += 29) {
+    std::vector<float> plus = p, minus = p;
+    plus[i] += h;
+    minus[i] -= h;
+    const double numeric = (loss(plus) - loss(minus)) / (2 * h);
+    EXPECT_NEAR(gradient[i], numeric, 2e-3 + 1e-2 * std::abs(numeric)) << i;
+  }
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, SearchNegativesPushFarCandidatesUp) {
+  // Chains near the truth shape the energy there; the search's wrong
+  // candidates, 1.5 rad away, are what the inference must rank above the
+  // truth. With them in the gradient the truth's share among them rises
+  // (measured: 0.197 -> 0.503; with the chain alone, search_negatives 0,
+  // 0.197 -> 0.247, which fails this test).
+  const std::vector<TrainingExample> examples = ToyExamples(4, 13);
+  Rng far_rng(8);
+  std::vector<std::vector<Pose>> far(examples.size());
+  for (size_t i = 0; i < examples.size(); ++i) {
+    for (int k = 0; k < 4; ++k) {
+      far[i].push_back(Perturbed(examples[i].ground_truth, 1.5, 30.0, far_rng));
+    }
+  }
+  auto truth_share = [&](const EnergyNetwork& network) {
+    double sum = 0.0;
+    for (size_t i = 0; i < examples.size(); ++i) {
+      std::vector<Pose> poses = {examples[i].ground_truth};
+      poses.insert(poses.end(), far[i].begin(), far[i].end());
+      double share = 0.0;
+      MakeSearchLikelihoodBatch(examples[i].ground_truth, far[i],
+                                network.Forward(examples[i].make_input(poses)),
+                                &share);
+      sum += share / examples.size();
+    }
+    return sum;
+  };
+  Rng init(6);
+  EnergyNetwork network(TinyArchitecture(), init);
+  network.ScaleOutputLayer(10.0);
+  const double before = truth_share(network);
+  TrainerConfig config = ToyConfig("", 12);
+  config.search_negatives = 3;  // of the 4: the cap applies
+  MaximumLikelihoodTrainer trainer(
+      config, network, examples,
+      [&](int i, Rng&) {
+        return MaximumLikelihoodTrainer::ChainStart{examples[i].ground_truth,
+                                                    far[i]};
+      },
+      [] { return Validation{}; });
+  const TrainingState state = trainer.Run(5);
+  for (const TrainingLogRow& row : state.log) {
+    EXPECT_GE(row.search_truth_share, 0.0);
+    EXPECT_LE(row.search_truth_share, 1.0);
+  }
+  const double after = truth_share(network);
+  std::printf("truth's share among the far candidates: %.3f -> %.3f\n", before,
+              after);
+  EXPECT_GT(after, before + 0.2);
+  config.search_negatives = -1;
+  EXPECT_THROW(
+      MaximumLikelihoodTrainer(
+          config, network, examples,
+          [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
+          [] { return Validation{}; }),
+      Error);
 }
 
 TEST_F(MaximumLikelihoodTrainerTest, GradientEqualsFiniteDifferenceOfLoss) {
@@ -278,7 +404,7 @@ TEST_F(MaximumLikelihoodTrainerTest, TrainingStepsSeparateTruthFromSamples) {
   MaximumLikelihoodTrainer trainer(
       ToyConfig("", 12), network, examples,
       [&](int i, Rng& r) {
-        return Perturbed(examples[i].ground_truth, 0.05, 2.0, r);
+        return StartAt(Perturbed(examples[i].ground_truth, 0.05, 2.0, r));
       },
       [&]() {
         return Validation{Accuracy(network, examples), 4};
@@ -319,7 +445,7 @@ TEST_F(MaximumLikelihoodTrainerTest, TheFixedEnergyIsPartOfTheSampledEnergy) {
   std::vector<TrainingExample> examples = ToyExamples(2, 17);
   MaximumLikelihoodTrainer free_trainer(
       ToyConfig("", 2), network, examples,
-      [&](int i, Rng&) { return examples[i].ground_truth; },
+      [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
       [] {
         return Validation{0.0, 1};
       });
@@ -342,7 +468,7 @@ TEST_F(MaximumLikelihoodTrainerTest, TheFixedEnergyIsPartOfTheSampledEnergy) {
       network.Forward(examples[1].make_input({examples[1].ground_truth}))[0];
   MaximumLikelihoodTrainer fixed_trainer(
       ToyConfig("", 2), network, examples,
-      [&](int i, Rng&) { return examples[i].ground_truth; },
+      [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
       [] {
         return Validation{0.0, 1};
       });
@@ -366,7 +492,7 @@ TEST_F(MaximumLikelihoodTrainerTest, ResumedRunEqualsUninterruptedRun) {
       return MaximumLikelihoodTrainer(
           ToyConfig(checkpoint, 6), network, examples,
           [&](int i, Rng& r) {
-            return Perturbed(examples[i].ground_truth, 0.05, 2.0, r);
+            return StartAt(Perturbed(examples[i].ground_truth, 0.05, 2.0, r));
           },
           [&]() {
             return Validation{Accuracy(network, examples), 4};

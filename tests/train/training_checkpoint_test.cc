@@ -44,6 +44,7 @@ TrainingState ExampleState() {
     row.validation_accuracy = step == 1 ? 37.5 : -1.0;
     row.validation_instances = step == 1 ? 64 : 0;
     row.seconds = 4.0 + 5.0 * step;
+    row.search_truth_share = step == 1 ? 0.625 : -1.0;
     row.saturated_share = {0.5, 0.25, 0, 0, 0, 0.125};
     row.gradient_norm = {1, 2, 3, 4, 5, 6, 7.5};
     row.step_norm = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
@@ -81,6 +82,8 @@ TEST(TrainingCheckpointTest, RoundTripKeepsEveryField) {
   EXPECT_EQ(read.log[1].seconds, 9.0);
   EXPECT_EQ(read.log[1].min_sample_energy, 0.75);
   EXPECT_EQ(read.log[1].validation_instances, 64);
+  EXPECT_EQ(read.log[0].search_truth_share, -1.0);
+  EXPECT_EQ(read.log[1].search_truth_share, 0.625);
   EXPECT_EQ(read.log[1].saturated_share, state.log[1].saturated_share);
   EXPECT_EQ(read.log[1].gradient_norm, state.log[1].gradient_norm);
   EXPECT_EQ(read.log[1].step_norm, state.log[1].step_norm);
@@ -121,6 +124,49 @@ TEST(TrainingCheckpointTest, ReadsVersionOneRowsWithoutDiagnostics) {
   EXPECT_EQ(read.log[1].validation_accuracy, 37.5);
   EXPECT_EQ(read.log[1].seconds, 9.0);
   EXPECT_TRUE(read.log[1].gradient_norm.empty());
+  EXPECT_EQ(read.parameters, state.parameters);
+  std::remove(path.c_str());
+}
+
+TEST(TrainingCheckpointTest, ReadsVersionTwoRowsWithoutSearchShare) {
+  // A version-2 checkpoint: the rows of version 3 without
+  // search_truth_share, which reads as -1 (no search negatives).
+  const TrainingState state = ExampleState();
+  const std::string path = TempPath("v2.ckpt");
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write("PSTRAINC", 8);
+    Put(out, uint32_t{2});
+    Put(out, int32_t{2});
+    Put(out, 37.5);
+    Put(out, int32_t{2});
+    Put(out, uint32_t{7});
+    out.write("1 2 3 4", 7);
+    Put(out, uint32_t{2});
+    for (const TrainingLogRow& row : state.log) {
+      Put(out, int32_t{row.step});
+      for (double v :
+           {row.energy_ground_truth, row.mean_sample_energy,
+            row.min_sample_energy, row.acceptance_rate, row.learning_rate,
+            row.validation_accuracy, row.seconds}) {
+        Put(out, v);
+      }
+      Put(out, int32_t{row.validation_instances});
+      for (const std::vector<double>* values :
+           {&row.saturated_share, &row.gradient_norm, &row.step_norm}) {
+        Put(out, static_cast<uint32_t>(values->size()));
+        for (double v : *values) Put(out, v);
+      }
+    }
+    WriteWeights(out, {state.header, state.parameters});
+    WriteWeights(out, {state.header, state.best_parameters});
+    out.write("PSEND", 5);
+  }
+  const TrainingState read = ReadCheckpoint(path);
+  ASSERT_EQ(read.log.size(), 2u);
+  EXPECT_EQ(read.log[1].validation_instances, 64);
+  EXPECT_EQ(read.log[1].search_truth_share, -1.0);
+  EXPECT_EQ(read.log[1].step_norm, state.log[1].step_norm);
   EXPECT_EQ(read.parameters, state.parameters);
   std::remove(path.c_str());
 }

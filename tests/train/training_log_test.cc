@@ -30,7 +30,9 @@ TrainingLogRow Row(int step, double energy_ground_truth, double validation) {
 TEST(TrainingLogTest, CsvHasOneRowPerStepAndEmptyUnvalidatedCells) {
   const std::string path =
       ::testing::TempDir() + "/log_" + std::to_string(getpid()) + ".csv";
-  WriteTrainingLogCsv(path, {Row(0, 1.5, -1.0), Row(1, 1.0, 40.0)});
+  TrainingLogRow with_negatives = Row(1, 1.0, 40.0);
+  with_negatives.search_truth_share = 0.75;
+  WriteTrainingLogCsv(path, {Row(0, 1.5, -1.0), with_negatives});
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
@@ -42,11 +44,11 @@ TEST(TrainingLogTest, CsvHasOneRowPerStepAndEmptyUnvalidatedCells) {
             "gradient_norm_C2,gradient_norm_C3,gradient_norm_C4,"
             "gradient_norm_F1,gradient_norm_F2,gradient_norm_F3,step_norm_C1,"
             "step_norm_C2,step_norm_C3,step_norm_C4,step_norm_F1,step_norm_F2,"
-            "step_norm_F3,seconds\n"
+            "step_norm_F3,search_truth_share,seconds\n"
             "0,1.5,2.5,2,0.25,0.1,,,0.5,0,0,0,0,0.125,1,2,3,4,5,6,7,0.5,0,0,0,"
-            "0,0,0.25,3\n"
+            "0,0,0.25,,3\n"
             "1,1,2.5,2,0.25,0.1,40,50,0.5,0,0,0,0,0.125,1,2,3,4,5,6,7,0.5,0,0,"
-            "0,0,0,0.25,3\n");
+            "0,0,0,0.25,0.75,3\n");
 }
 
 TEST(TrainingLogTest, PlotIsAReadablePng) {

@@ -59,6 +59,23 @@ struct TruthSpread {
   ProposalSigmas sigmas{0.05, 5.0};
 };
 
+// posesynth's addition: the likelihood of the truth among the search's
+// wrong candidates. The paper's samples come from a chain that starts at
+// the inference result and stays within ~0.3 rad of it, so the energy is
+// shaped there only, while the search ranks hypotheses that are far from
+// it (docs/cnn_energy.md: the trained CNN's misses lie a median of 128
+// degrees away). With S the search's poses that the criterion calls wrong
+// and Z restricted to {H_gt} u S,
+//   L_S = E(H_gt) + ln( exp(-E(H_gt)) + sum_{H in S} exp(-E(H)) ),
+//   dL_S/dtheta = (1 - w_gt) dE(H_gt)/dtheta - sum_{H in S} w_H dE(H)/dtheta,
+// w = softmax(-E) over {H_gt} u S: the hardest wrong candidates are pushed
+// up and the truth down until the truth's share w_gt nears 1. Returned as a
+// batch (poses[0] = H_gt, then S) for AccumulateGradient, from the energies
+// E(H_gt), E(S) the network gives before the step; w_gt in *truth_share.
+LikelihoodGradientBatch MakeSearchLikelihoodBatch(
+    const Pose& ground_truth, const std::vector<Pose>& wrong_candidates,
+    const std::vector<double>& energies, double* truth_share);
+
 // How the SGD step follows the gradient g of the per-image loss.
 enum class StepRule {
   kSgd,              // theta <- theta - rate g (Sec. 4.2, the paper)
@@ -79,6 +96,10 @@ struct TrainerConfig {
   LearningRateSchedule schedule;
   StepRule step_rule = StepRule::kSgd;
   TruthSpread truth_spread;
+  // At most this many of the search's wrong candidates (ChainStart) enter
+  // each step's gradient through L_S (MakeSearchLikelihoodBatch), added to
+  // the chain's likelihood gradient. 0: the paper's gradient only.
+  int search_negatives = 0;
   int num_steps = 100;
   // Validation after every validation_interval steps (Sec. 4.2: every 5th).
   int validation_interval = 5;
@@ -94,16 +115,23 @@ struct TrainerConfig {
 //      weights (ChainInitializer), run 130 steps, keep the last 100;
 //   3. theta <- theta - rate_t (dE(H_gt) - mean_k dE(H_k))
 //      (MakeLikelihoodGradientBatch, LearningRateSchedule; or the
-//      layer-normalised step of that gradient, StepRule);
+//      layer-normalised step of that gradient, StepRule), with
+//      search_negatives > 0 plus the gradient of L_S;
 // and after every validation_interval steps the percent of correct poses on
 // the validation set (Validator); the weights with the highest percentage
 // are kept as the best. The network passed in is trained in place; the
 // caller sets its initial weights (e.g. ScaleOutputLayer(1000)).
 class MaximumLikelihoodTrainer {
  public:
-  // The chain's start for training image `example` (the inference with the
-  // current weights, Sec. 3.4 "Initialization").
-  using ChainInitializer = std::function<Pose(int example, Rng& rng)>;
+  // Where the inference with the current weights ends on an image: the
+  // chain's start (Sec. 3.4 "Initialization") and the search's poses that
+  // the criterion calls wrong, lowest energy first (used only with
+  // search_negatives > 0; may be empty).
+  struct ChainStart {
+    Pose pose;
+    std::vector<Pose> wrong_candidates;
+  };
+  using ChainInitializer = std::function<ChainStart(int example, Rng& rng)>;
   // The validation images estimated correctly with the current weights.
   using Validator = std::function<Validation()>;
 

@@ -21,6 +21,9 @@ struct TrainingLogRow {
   double validation_accuracy = -1.0;  // percent correct; -1: not validated
   int validation_instances = 0;       // frames the accuracy is over
   double seconds = 0.0;               // wall time of the step + validation
+  // w_gt, the truth's share of the likelihood among the search's wrong
+  // candidates (MakeSearchLikelihoodBatch); -1: no such candidates.
+  double search_truth_share = -1.0;
   // Share of tanh outputs with |tanh| > 0.99 over the step's gradient batch
   // (H_gt and the samples), per hidden layer C1..C4, F1, F2.
   std::vector<double> saturated_share;
@@ -41,13 +44,15 @@ struct TrainingState {
   std::vector<TrainingLogRow> log;
 };
 
-// Binary: "PSTRAINC", uint32 version (2), int32 step, double best_accuracy,
+// Binary: "PSTRAINC", uint32 version (3), int32 step, double best_accuracy,
 // int32 best_step, uint32 n + rng_state, uint32 rows + rows (int32 step,
 // seven doubles: E(H_gt), mean and min sample E, acceptance, rate,
-// validation accuracy, seconds; int32 validation instances; uint32 n + n
-// doubles for each of saturated_share, gradient_norm, step_norm), the
-// current and the best weights as WriteWeights blocks, "PSEND". Version 1
-// (rows of int32 step + six doubles, without the diagnostics) still reads.
+// validation accuracy, seconds; int32 validation instances; double
+// search_truth_share; uint32 n + n doubles for each of saturated_share,
+// gradient_norm, step_norm), the current and the best weights as
+// WriteWeights blocks, "PSEND". Version 2 (rows without search_truth_share,
+// read as -1) and version 1 (rows of int32 step + six doubles, without the
+// diagnostics) still read.
 // Written to path + ".partial" and renamed onto path (atomic on POSIX), so a
 // run killed while writing leaves the previous checkpoint intact.
 void WriteCheckpoint(const std::string& path, const TrainingState& state);
