@@ -90,6 +90,10 @@ DEFINE_int32(cnn_search_negatives, 0,
              "hypotheses by energy) added per step as negatives of the "
              "truth's likelihood among them (posesynth's; docs/cnn_energy.md); "
              "0: the paper's chain samples only");
+DEFINE_int32(cnn_search_positives, 0,
+             "with --cnn_search_negatives: the search's correct poses (by "
+             "the criterion) added per step as positives beside H_gt "
+             "(posesynth's); 0: H_gt alone");
 DEFINE_int32(cnn_metropolis_steps, 130, "Metropolis steps (Sec. 3.4)");
 DEFINE_int32(cnn_burn_in, 30, "discarded first steps (Sec. 3.4)");
 DEFINE_double(cnn_sigma_rotation_rad, 0.02, "proposal Euler-vector sigma");
@@ -268,12 +272,12 @@ int Run() {
   int failed_inferences = 0;
   // Sec. 3.4: the chain starts at the inference result with the current
   // weights; an image without any hypothesis starts at its ground truth.
-  // With --cnn_search_negatives the search's wrong poses come along: the
-  // estimate, then the hypotheses lowest energy first, that the criterion
-  // calls wrong.
+  // With --cnn_search_negatives (and --cnn_search_positives) the search's
+  // wrong (and correct) poses come along: the estimate, then the hypotheses
+  // lowest energy first, as the criterion calls them.
   auto initializer = [&](int example, Rng& rng) {
     const StoredInstance& image = train_images[example];
-    MaximumLikelihoodTrainer::ChainStart start{image.truth, {}};
+    MaximumLikelihoodTrainer::ChainStart start{image.truth, {}, {}};
     const std::vector<ScoredPose> hypotheses =
         estimator.ScoredHypotheses(image.observation, rng);
     if (hypotheses.empty()) {
@@ -281,16 +285,18 @@ int Run() {
       return start;
     }
     start.pose = estimator.Refine(image.observation, hypotheses, rng).pose;
-    const size_t wanted = static_cast<size_t>(FLAGS_cnn_search_negatives);
-    auto add_if_wrong = [&](const Pose& pose) {
-      if (start.wrong_candidates.size() < wanted &&
-          !image.object->errors->IsCorrect(pose, image.truth)) {
-        start.wrong_candidates.push_back(pose);
+    const size_t wrong_wanted = static_cast<size_t>(FLAGS_cnn_search_negatives);
+    const size_t right_wanted = static_cast<size_t>(FLAGS_cnn_search_positives);
+    auto add = [&](const Pose& pose) {
+      const bool correct = image.object->errors->IsCorrect(pose, image.truth);
+      std::vector<Pose>& list =
+          correct ? start.right_candidates : start.wrong_candidates;
+      if (list.size() < (correct ? right_wanted : wrong_wanted)) {
+        list.push_back(pose);
       }
     };
-    add_if_wrong(start.pose);
-    for (const ScoredPose& hypothesis : hypotheses)
-      add_if_wrong(hypothesis.pose);
+    add(start.pose);
+    for (const ScoredPose& hypothesis : hypotheses) add(hypothesis.pose);
     return start;
   };
   auto validator = [&]() {
@@ -326,6 +332,7 @@ int Run() {
   config.step_rule = ParseStepRule(FLAGS_cnn_step_rule);
   config.truth_spread.count = FLAGS_cnn_truth_spread_count;
   config.search_negatives = FLAGS_cnn_search_negatives;
+  config.search_positives = FLAGS_cnn_search_positives;
   config.truth_spread.sigmas = {FLAGS_cnn_truth_spread_rotation_rad,
                                 FLAGS_cnn_truth_spread_translation_mm};
   config.num_steps = FLAGS_cnn_steps;

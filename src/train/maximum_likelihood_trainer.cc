@@ -64,27 +64,45 @@ LikelihoodGradientBatch MakeLikelihoodGradientBatch(
 LikelihoodGradientBatch MakeSearchLikelihoodBatch(
     const Pose& ground_truth, const std::vector<Pose>& wrong_candidates,
     const std::vector<double>& energies, double* truth_share) {
-  if (energies.size() != wrong_candidates.size() + 1) {
-    throw Error("MakeSearchLikelihoodBatch: " +
-                std::to_string(energies.size()) + " energies for " +
-                std::to_string(wrong_candidates.size() + 1) + " poses");
+  return MakeSearchLikelihoodBatch(std::vector<Pose>{ground_truth},
+                                   wrong_candidates, energies, truth_share);
+}
+
+LikelihoodGradientBatch MakeSearchLikelihoodBatch(
+    const std::vector<Pose>& positives,
+    const std::vector<Pose>& wrong_candidates,
+    const std::vector<double>& energies, double* positive_share) {
+  const size_t num_positives = positives.size();
+  if (num_positives == 0 ||
+      energies.size() != num_positives + wrong_candidates.size()) {
+    throw Error(
+        "MakeSearchLikelihoodBatch: " + std::to_string(energies.size()) +
+        " energies for " + std::to_string(num_positives) + " positives and " +
+        std::to_string(wrong_candidates.size()) + " wrong poses");
   }
-  // softmax(-E), shifted by the lowest energy so that no exp overflows.
+  // exp(-E), shifted by the lowest energy so that no exp overflows.
   const double lowest = *std::min_element(energies.begin(), energies.end());
-  std::vector<double> share(energies.size());
-  double total = 0.0;
+  std::vector<double> density(energies.size());
   for (size_t k = 0; k < energies.size(); ++k) {
-    share[k] = std::exp(lowest - energies[k]);
-    total += share[k];
+    density[k] = std::exp(lowest - energies[k]);
   }
+  const double positive_total =
+      std::accumulate(density.begin(), density.begin() + num_positives, 0.0);
+  const double total = std::accumulate(density.begin(), density.end(), 0.0);
   LikelihoodGradientBatch batch;
-  batch.poses.push_back(ground_truth);
-  batch.weights.push_back(1.0 - share[0] / total);
+  for (size_t k = 0; k < num_positives; ++k) {
+    batch.poses.push_back(positives[k]);
+    // q_p - w_p; H_gt's q is 1 when the shifted densities of all the
+    // positives underflow (a truth far above its search's poses).
+    const double q = positive_total > 0.0 ? density[k] / positive_total
+                                          : (k == 0 ? 1.0 : 0.0);
+    batch.weights.push_back(q - density[k] / total);
+  }
   for (size_t k = 0; k < wrong_candidates.size(); ++k) {
     batch.poses.push_back(wrong_candidates[k]);
-    batch.weights.push_back(-share[k + 1] / total);
+    batch.weights.push_back(-density[num_positives + k] / total);
   }
-  if (truth_share) *truth_share = share[0] / total;
+  if (positive_share) *positive_share = positive_total / total;
   return batch;
 }
 
@@ -100,8 +118,10 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
       sampler_(config.metropolis) {
   config.schedule.Validate();
   if (examples_.empty()) throw Error("MaximumLikelihoodTrainer: no examples");
-  if (config.search_negatives < 0) {
-    throw Error("MaximumLikelihoodTrainer: search_negatives must be >= 0");
+  if (config.search_negatives < 0 || config.search_positives < 0) {
+    throw Error(
+        "MaximumLikelihoodTrainer: search_negatives and search_positives "
+        "must be >= 0");
   }
   if (config.truth_spread.count < 1) {
     throw Error("MaximumLikelihoodTrainer: truth_spread.count must be >= 1");
@@ -137,9 +157,15 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
       std::min(start.wrong_candidates.size(),
                static_cast<size_t>(config_.search_negatives));
   if (num_wrong > 0) {
+    const size_t num_right =
+        std::min(start.right_candidates.size(),
+                 static_cast<size_t>(config_.search_positives));
+    std::vector<Pose> right = {training.ground_truth};
+    right.insert(right.end(), start.right_candidates.begin(),
+                 start.right_candidates.begin() + num_right);
     const std::vector<Pose> wrong(start.wrong_candidates.begin(),
                                   start.wrong_candidates.begin() + num_wrong);
-    std::vector<Pose> scored = {training.ground_truth};
+    std::vector<Pose> scored = right;
     scored.insert(scored.end(), wrong.begin(), wrong.end());
     std::vector<double> energies =
         network_.Forward(training.make_input(scored));
@@ -148,7 +174,7 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
       for (size_t k = 0; k < energies.size(); ++k) energies[k] += fixed_part[k];
     }
     const LikelihoodGradientBatch search = MakeSearchLikelihoodBatch(
-        training.ground_truth, wrong, energies, &row.search_truth_share);
+        right, wrong, energies, &row.search_truth_share);
     // poses[0] of both batches is H_gt: its weights add.
     batch.weights[0] += search.weights[0];
     batch.poses.insert(batch.poses.end(), search.poses.begin() + 1,

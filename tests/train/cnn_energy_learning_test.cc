@@ -157,7 +157,7 @@ Learning TrainAndRank(const LearningSetup& setup) {
     const std::vector<double> e =
         energy.EvaluateBatch(labelled.frame.observation(), candidates);
     return MaximumLikelihoodTrainer::ChainStart{
-        candidates[std::min_element(e.begin(), e.end()) - e.begin()], {}};
+        candidates[std::min_element(e.begin(), e.end()) - e.begin()], {}, {}};
   };
   TrainerConfig config;
   config.metropolis.sigmas = {0.03, 3.0};

@@ -75,7 +75,7 @@ Pose Perturbed(const Pose& pose, double rotation_rad, double translation_mm,
 
 // A chain start at `pose` without search candidates (the paper's).
 MaximumLikelihoodTrainer::ChainStart StartAt(const Pose& pose) {
-  return {pose, {}};
+  return {pose, {}, {}};
 }
 
 std::vector<TrainingExample> ToyExamples(int count, uint64_t seed) {
@@ -234,40 +234,65 @@ TEST_F(MaximumLikelihoodTrainerTest, SearchBatchIsTheSoftmaxOverTruthAndWrong) {
   EXPECT_EQ(batch.weights, (std::vector<double>{0.0, 0.0}));
   EXPECT_THROW(MakeSearchLikelihoodBatch(truth, {a, b}, {0.0, 1.0}, &share),
                Error);
+  // A correct candidate b beside the truth: q = 1/2 each, w = 1/3 each.
+  batch = MakeSearchLikelihoodBatch(std::vector<Pose>{truth, b}, {a},
+                                    {0.0, 0.0, 0.0}, &share);
+  ASSERT_EQ(batch.poses.size(), 3u);
+  EXPECT_DOUBLE_EQ(share, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(batch.weights[0], 1.0 / 6.0);
+  EXPECT_DOUBLE_EQ(batch.weights[1], 1.0 / 6.0);
+  EXPECT_DOUBLE_EQ(batch.weights[2], -1.0 / 3.0);
+  EXPECT_EQ(batch.poses[1].translation_mm(), b.translation_mm());
+  EXPECT_THROW(
+      MakeSearchLikelihoodBatch(std::vector<Pose>{}, {a}, {0.0}, &share),
+      Error);
 }
 
 TEST_F(MaximumLikelihoodTrainerTest,
        SearchGradientEqualsFiniteDifferenceOfLoss) {
-  // L_S(theta) = E(H_gt) + ln sum_{H in {H_gt} u S} exp(-E(H)).
-  Rng rng(4);
-  EnergyNetwork network(TinyArchitecture(), rng);
-  const TrainingExample example = ToyExamples(1, 9)[0];
-  std::vector<Pose> poses = {example.ground_truth};
-  for (int k = 0; k < 5; ++k) {
-    poses.push_back(Perturbed(example.ground_truth, 1.0, 20.0, rng));
-  }
-  const CnnInput input = example.make_input(poses);
-  const std::vector<Pose> wrong(poses.begin() + 1, poses.end());
-  const LikelihoodGradientBatch batch = MakeSearchLikelihoodBatch(
-      example.ground_truth, wrong, network.Forward(input), nullptr);
-  network.ZeroGradient();
-  network.AccumulateGradient(example.make_input(batch.poses), batch.weights);
-  const std::vector<float> gradient = network.Gradient();
-  const std::vector<float> p = network.Parameters();
-  auto loss = [&](const std::vector<float>& parameters) {
-    network.SetParameters(parameters);
-    const std::vector<double> e = network.Forward(input);
-    double z = 0.0;
-    for (double energy : e) z += std::exp(e[0] - energy);
-    return std::log(z);  // = E(H_gt) + ln sum exp(-E), shifted by E(H_gt)
-  };
-  const double h = 1e-3;
-  for (size_t i = 0; i < p.size(); i += 29) {
-    std::vector<float> plus = p, minus = p;
-    plus[i] += h;
-    minus[i] -= h;
-    const double numeric = (loss(plus) - loss(minus)) / (2 * h);
-    EXPECT_NEAR(gradient[i], numeric, 2e-3 + 1e-2 * std::abs(numeric)) << i;
+  // L_S(theta) = -ln sum_{p in P} exp(-E(p)) + ln sum_{P u S} exp(-E(H)),
+  // with P = {H_gt} (the truth alone) and P = {H_gt, two near poses}.
+  for (int num_positives : {1, 3}) {
+    Rng rng(4);
+    EnergyNetwork network(TinyArchitecture(), rng);
+    const TrainingExample example = ToyExamples(1, 9)[0];
+    std::vector<Pose> positives = {example.ground_truth};
+    for (int k = 1; k < num_positives; ++k) {
+      positives.push_back(Perturbed(example.ground_truth, 0.05, 2.0, rng));
+    }
+    std::vector<Pose> wrong;
+    for (int k = 0; k < 5; ++k) {
+      wrong.push_back(Perturbed(example.ground_truth, 1.0, 20.0, rng));
+    }
+    std::vector<Pose> poses = positives;
+    poses.insert(poses.end(), wrong.begin(), wrong.end());
+    const CnnInput input = example.make_input(poses);
+    const LikelihoodGradientBatch batch = MakeSearchLikelihoodBatch(
+        positives, wrong, network.Forward(input), nullptr);
+    network.ZeroGradient();
+    network.AccumulateGradient(example.make_input(batch.poses), batch.weights);
+    const std::vector<float> gradient = network.Gradient();
+    const std::vector<float> p = network.Parameters();
+    auto loss = [&](const std::vector<float>& parameters) {
+      network.SetParameters(parameters);
+      const std::vector<double> e = network.Forward(input);
+      double positive = 0.0, all = 0.0;
+      for (size_t k = 0; k < e.size(); ++k) {
+        const double density = std::exp(e[0] - e[k]);  // shifted by E(H_gt)
+        all += density;
+        if (k < positives.size()) positive += density;
+      }
+      return std::log(all) - std::log(positive);
+    };
+    const double h = 1e-3;
+    for (size_t i = 0; i < p.size(); i += 29) {
+      std::vector<float> plus = p, minus = p;
+      plus[i] += h;
+      minus[i] -= h;
+      const double numeric = (loss(plus) - loss(minus)) / (2 * h);
+      EXPECT_NEAR(gradient[i], numeric, 2e-3 + 1e-2 * std::abs(numeric))
+          << num_positives << " positives, parameter " << i;
+    }
   }
 }
 
@@ -307,8 +332,8 @@ TEST_F(MaximumLikelihoodTrainerTest, SearchNegativesPushFarCandidatesUp) {
   MaximumLikelihoodTrainer trainer(
       config, network, examples,
       [&](int i, Rng&) {
-        return MaximumLikelihoodTrainer::ChainStart{examples[i].ground_truth,
-                                                    far[i]};
+        return MaximumLikelihoodTrainer::ChainStart{
+            examples[i].ground_truth, far[i], {}};
       },
       [] { return Validation{}; });
   const TrainingState state = trainer.Run(5);

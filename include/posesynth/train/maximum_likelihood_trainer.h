@@ -75,6 +75,18 @@ struct TruthSpread {
 LikelihoodGradientBatch MakeSearchLikelihoodBatch(
     const Pose& ground_truth, const std::vector<Pose>& wrong_candidates,
     const std::vector<double>& energies, double* truth_share);
+// The same with the search's correct poses P as positives beside H_gt
+// (positives[0] = H_gt): the likelihood that the inference lands on a
+// correct pose rather than exactly on H_gt,
+//   L_S = -ln sum_{p in P} exp(-E(p)) + ln sum_{H in P u S} exp(-E(H)),
+//   dL_S/dtheta = sum_{p in P} (q_p - w_p) dE(p)/dtheta
+//                 - sum_{H in S} w_H dE(H)/dtheta,
+// q = softmax(-E) over P, w over P u S; energies of P then S; the positives'
+// share sum_p w_p in *positive_share. P = {H_gt}: the above.
+LikelihoodGradientBatch MakeSearchLikelihoodBatch(
+    const std::vector<Pose>& positives,
+    const std::vector<Pose>& wrong_candidates,
+    const std::vector<double>& energies, double* positive_share);
 
 // How the SGD step follows the gradient g of the per-image loss.
 enum class StepRule {
@@ -100,6 +112,9 @@ struct TrainerConfig {
   // each step's gradient through L_S (MakeSearchLikelihoodBatch), added to
   // the chain's likelihood gradient. 0: the paper's gradient only.
   int search_negatives = 0;
+  // With search negatives, at most this many of the search's correct poses
+  // (ChainStart) join H_gt as positives of L_S. 0: H_gt alone.
+  int search_positives = 0;
   int num_steps = 100;
   // Validation after every validation_interval steps (Sec. 4.2: every 5th).
   int validation_interval = 5;
@@ -125,11 +140,12 @@ class MaximumLikelihoodTrainer {
  public:
   // Where the inference with the current weights ends on an image: the
   // chain's start (Sec. 3.4 "Initialization") and the search's poses that
-  // the criterion calls wrong, lowest energy first (used only with
-  // search_negatives > 0; may be empty).
+  // the criterion calls wrong and correct, lowest energy first (used only
+  // with search_negatives > 0 and search_positives > 0; may be empty).
   struct ChainStart {
     Pose pose;
     std::vector<Pose> wrong_candidates;
+    std::vector<Pose> right_candidates;
   };
   using ChainInitializer = std::function<ChainStart(int example, Rng& rng)>;
   // The validation images estimated correctly with the current weights.

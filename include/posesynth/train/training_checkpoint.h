@@ -22,7 +22,8 @@ struct TrainingLogRow {
   int validation_instances = 0;       // frames the accuracy is over
   double seconds = 0.0;               // wall time of the step + validation
   // w_gt, the truth's share of the likelihood among the search's wrong
-  // candidates (MakeSearchLikelihoodBatch); -1: no such candidates.
+  // candidates, or with search positives theirs and the truth's
+  // (MakeSearchLikelihoodBatch); -1: no such candidates.
   double search_truth_share = -1.0;
   // Share of tanh outputs with |tanh| > 0.99 over the step's gradient batch
   // (H_gt and the samples), per hidden layer C1..C4, F1, F2.
