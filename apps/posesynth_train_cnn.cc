@@ -16,6 +16,7 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -144,14 +145,47 @@ struct StoredInstance {
   Observation observation;
 };
 
+// Whether the frame shows an annotated instance of obj_id, one of `objects`.
+bool FrameShows(const Frame& frame, const std::map<int, KnownObject>& objects,
+                int obj_id) {
+  if (objects.count(obj_id) == 0) return false;
+  for (const GroundTruthInstance& gt : frame.gt) {
+    if (gt.obj_id == obj_id) return true;
+  }
+  return false;
+}
+
 // The instances of the objects in the split, with their forest
 // predictions: in the first max_images images of the split, or with `draw`
 // in max_images images drawn from it at random (the paper's validation:
 // "100 randomly selected frames"). max_images 0: every image.
+// Refuses, before memory runs out, a set whose stored forest predictions
+// (one frame's, prediction_bytes, times the frames) would take more than
+// three quarters of the machine's memory, naming the flag that caps it.
+void CheckPredictionsFit(const std::string& split, size_t num_frames,
+                         size_t prediction_bytes,
+                         const std::string& max_images_flag) {
+  const double physical_bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+                                static_cast<double>(sysconf(_SC_PAGESIZE));
+  const double needed_bytes =
+      static_cast<double>(prediction_bytes) * num_frames;
+  if (physical_bytes > 0.0 && needed_bytes > 0.75 * physical_bytes) {
+    char message[320];
+    std::snprintf(message, sizeof(message),
+                  "%s: the forest predictions of %zu images would hold %.1f "
+                  "GB (%.0f MB each), more than 3/4 of this machine's %.1f "
+                  "GB: use fewer images (--%s)",
+                  split.c_str(), num_frames, needed_bytes / 1e9,
+                  prediction_bytes / 1e6, physical_bytes / 1e9,
+                  max_images_flag.c_str());
+    throw Error(message);
+  }
+}
+
 std::vector<StoredInstance> LoadInstances(
     const BopDataset& dataset, const std::string& split, int max_images,
     Rng* draw, const std::map<int, KnownObject>& objects, const Forest& forest,
-    const std::string& label) {
+    const std::string& label, const std::string& max_images_flag) {
   std::vector<std::pair<int, int>> ids;
   for (int scene : dataset.SceneIds(split))
     for (int image : dataset.ImageIds(split, scene))
@@ -174,6 +208,21 @@ std::vector<StoredInstance> LoadInstances(
       if (!predicted) {
         stored->prediction =
             forest.Predict(stored->frame.rgb, stored->frame.depth_mm);
+        // Only the set's objects in this frame are kept (before any
+        // observation points into the list).
+        std::vector<ObjectPrediction>& predicted_objects =
+            stored->prediction.objects;
+        predicted_objects.erase(
+            std::remove_if(predicted_objects.begin(), predicted_objects.end(),
+                           [&](const ObjectPrediction& p) {
+                             return !FrameShows(stored->frame, objects,
+                                                p.obj_id);
+                           }),
+            predicted_objects.end());
+        if (instances.empty()) {
+          CheckPredictionsFit(dataset.root() + "/" + split, ids.size(),
+                              stored->prediction.ImageBytes(), max_images_flag);
+        }
         predicted = true;
       }
       StoredInstance& instance = instances.emplace_back();
@@ -217,11 +266,12 @@ int Run() {
       "cnn_val_obj_ids");
   const std::vector<StoredInstance> train_images = LoadInstances(
       train_dataset, FLAGS_cnn_train_split, FLAGS_cnn_train_max_images, nullptr,
-      train_objects, forest, "training images");
+      train_objects, forest, "training images", "cnn_train_max_images");
   Rng validation_draw = Rng(FLAGS_cnn_seed).Fork(2);
   const std::vector<StoredInstance> val_images =
       LoadInstances(val_dataset, FLAGS_cnn_val_split, FLAGS_cnn_val_max_images,
-                    &validation_draw, val_objects, forest, "validation images");
+                    &validation_draw, val_objects, forest, "validation images",
+                    "cnn_val_max_images");
   LOG(INFO) << train_images.size() << " training instances, "
             << val_images.size() << " validation instances";
 

@@ -47,4 +47,19 @@ const ObjectPrediction& ForestPrediction::ForObject(int obj_id) const {
               std::to_string(obj_id));
 }
 
+size_t ForestPrediction::ImageBytes() const {
+  auto bytes = [](const cv::Mat& image) {
+    return image.total() * image.elemSize();
+  };
+  size_t total = 0;
+  for (const ObjectPrediction& object : objects) {
+    total += bytes(object.probability);
+    for (const cv::Mat& image : object.tree_probability) total += bytes(image);
+    for (const cv::Mat& image : object.tree_coordinates_mm) {
+      total += bytes(image);
+    }
+  }
+  return total;
+}
+
 }  // namespace posesynth

@@ -72,6 +72,14 @@ TEST(CombinedCoordinateTest, NoTreesGiveAnEmptyImage) {
   EXPECT_TRUE(prediction.CombinedCoordinatesMm().empty());
 }
 
+TEST(ForestPredictionTest, ImageBytesCountsEveryImageOfEveryObject) {
+  // Per pixel and object: 4 (probability) + 2 trees x (4 + 12).
+  ForestPrediction prediction;
+  prediction.objects = {TwoTrees(), TwoTrees()};
+  EXPECT_EQ(prediction.ImageBytes(), 2u * 3u * (4u + 2u * 16u));
+  EXPECT_EQ(ForestPrediction().ImageBytes(), 0u);
+}
+
 TEST(ForestPredictionTest, NamesAnObjectItDoesNotKnow) {
   ForestPrediction prediction;
   prediction.objects.push_back(TwoTrees());

@@ -39,6 +39,10 @@ struct ForestPrediction {
 
   // Throws posesynth::Error when the forest was not trained for obj_id.
   const ObjectPrediction& ForObject(int obj_id) const;
+  // The bytes its images hold: 4 + 16 per tree per pixel and object, so
+  // 16 MB per object of a 3-tree forest at 640x480 (for a program that keeps
+  // many predictions to say what it needs before memory runs out).
+  size_t ImageBytes() const;
 };
 
 }  // namespace posesynth
