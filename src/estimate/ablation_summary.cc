@@ -168,4 +168,18 @@ std::string AblationJson(const std::vector<AblationRow>& rows) {
   return out.str();
 }
 
+std::string AblationRecordsCsv(const std::vector<AblationRecord>& records) {
+  std::ostringstream csv;
+  csv << "scheme,obj_id,correct,rotation_error_deg,translation_error_mm,"
+         "seconds,energy_evaluations,estimate_energy,truth_energy\n";
+  csv.precision(10);
+  for (const AblationRecord& r : records) {
+    csv << r.scheme << "," << r.obj_id << "," << r.correct << ","
+        << r.rotation_error_deg << "," << r.translation_error_mm << ","
+        << r.seconds << "," << r.energy_evaluations << "," << r.estimate_energy
+        << "," << r.truth_energy << "\n";
+  }
+  return csv.str();
+}
+
 }  // namespace posesynth

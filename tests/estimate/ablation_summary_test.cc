@@ -64,5 +64,16 @@ TEST(AblationSummaryTest, RejectsUnknownOrEmptySchemes) {
   EXPECT_THROW(SummariseAblation(records, {"c"}), Error);
 }
 
+TEST(AblationSummaryTest, RecordsCsvHasOneLinePerRecordInOrder) {
+  const std::string csv =
+      AblationRecordsCsv({Record("a", 1, true, 0.1, 0.2, 1.5),
+                          Record("b", 2, false, 0.5, 0.25, 3.0)});
+  EXPECT_EQ(csv,
+            "scheme,obj_id,correct,rotation_error_deg,translation_error_mm,"
+            "seconds,energy_evaluations,estimate_energy,truth_energy\n"
+            "a,1,1,1,2,1.5,100,0.1,0.2\n"
+            "b,2,0,30,50,3,100,0.5,0.25\n");
+}
+
 }  // namespace
 }  // namespace posesynth

@@ -52,4 +52,9 @@ std::string AblationTable(const std::vector<AblationRow>& rows);
 std::string AblationCsv(const std::vector<AblationRow>& rows);
 std::string AblationJson(const std::vector<AblationRow>& rows);
 
+// The records as CSV, one line per record in order, under the header
+//   scheme,obj_id,correct,rotation_error_deg,translation_error_mm,seconds,
+//   energy_evaluations,estimate_energy,truth_energy
+std::string AblationRecordsCsv(const std::vector<AblationRecord>& records);
+
 }  // namespace posesynth
