@@ -29,7 +29,7 @@
 #include "posesynth/estimate/ablation_summary.h"
 #include "posesynth/estimate/dataset_runner.h"
 #include "posesynth/estimate/pose_estimator.h"
-#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/estimate/refinement_scheme_factory.h"
 #include "posesynth/estimate/scheme_ablation.h"
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"

@@ -76,36 +76,39 @@ Vector6d PixelScaleTangentSteps(const Camera& camera, const Pose& pose,
   return steps;
 }
 
-ScaledSe3Manifold::ScaledSe3Manifold(const Vector6d& scale) : scale_(scale) {
+ScaledSo3R3Manifold::ScaledSo3R3Manifold(const Vector6d& scale)
+    : scale_(scale) {
   for (int i = 0; i < kPoseTangentSize; ++i) {
     if (!(scale[i] > 0.0) || !std::isfinite(scale[i]))
-      throw Error("ScaledSe3Manifold: every tangent scale must be > 0");
+      throw Error("ScaledSo3R3Manifold: every tangent scale must be > 0");
   }
 }
 
-bool ScaledSe3Manifold::Plus(const double* x, const double* u,
-                             double* x_plus_u) const {
+bool ScaledSo3R3Manifold::Plus(const double* x, const double* u,
+                               double* x_plus_u) const {
   const Vector6d delta = scale_.cwiseProduct(Eigen::Map<const Vector6d>(u));
-  return se3_.Plus(x, delta.data(), x_plus_u);
+  return so3_r3_.Plus(x, delta.data(), x_plus_u);
 }
 
-bool ScaledSe3Manifold::PlusJacobian(const double* x, double* jacobian) const {
-  if (!se3_.PlusJacobian(x, jacobian)) return false;
+bool ScaledSo3R3Manifold::PlusJacobian(const double* x,
+                                       double* jacobian) const {
+  if (!so3_r3_.PlusJacobian(x, jacobian)) return false;
   Eigen::Map<AmbientByTangent> j(jacobian);
   j = j * scale_.asDiagonal();
   return true;
 }
 
-bool ScaledSe3Manifold::Minus(const double* y, const double* x,
-                              double* y_minus_x) const {
-  if (!se3_.Minus(y, x, y_minus_x)) return false;
+bool ScaledSo3R3Manifold::Minus(const double* y, const double* x,
+                                double* y_minus_x) const {
+  if (!so3_r3_.Minus(y, x, y_minus_x)) return false;
   Eigen::Map<Vector6d> u(y_minus_x);
   u = u.cwiseQuotient(scale_);
   return true;
 }
 
-bool ScaledSe3Manifold::MinusJacobian(const double* x, double* jacobian) const {
-  if (!se3_.MinusJacobian(x, jacobian)) return false;
+bool ScaledSo3R3Manifold::MinusJacobian(const double* x,
+                                        double* jacobian) const {
+  if (!so3_r3_.MinusJacobian(x, jacobian)) return false;
   Eigen::Map<TangentByAmbient> j(jacobian);
   j = scale_.cwiseInverse().asDiagonal() * j;
   return true;
@@ -202,7 +205,7 @@ CeresRefinementResult CeresRefinement::Refine(const Observation& observation,
   auto* function = new StencilEnergyFunction(observation, energy, scale,
                                              options_.stencil_step_px,
                                              options_.max_energy_evaluations);
-  ceres::GradientProblem problem(function, new ScaledSe3Manifold(scale));
+  ceres::GradientProblem problem(function, new ScaledSo3R3Manifold(scale));
 
   BudgetCallback callback(*function);
   ceres::GradientProblemSolver::Options solver_options;

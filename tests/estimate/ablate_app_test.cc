@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "../app_testing.h"
-#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/estimate/refinement_scheme_factory.h"
 #include "tiny_estimation_testing.h"
 
 namespace posesynth {

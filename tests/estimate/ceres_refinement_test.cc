@@ -115,7 +115,7 @@ class CeresRefinementTest : public ::testing::Test {
 
 TEST_F(CeresRefinementTest, TangentStepsMoveTheSilhouetteByAboutOnePixel) {
   const Vector6d steps = PixelScaleTangentSteps(camera_, truth_, kDiameterMm);
-  const Se3Manifold manifold;
+  const So3R3Manifold manifold;
   const PoseParameters x = PoseToParameters(truth_);
   for (int i = 0; i < kPoseTangentSize; ++i) {
     Vector6d delta = Vector6d::Zero();
@@ -145,7 +145,7 @@ TEST_F(CeresRefinementTest, StepsRejectPoseBehindCameraAndBadDiameter) {
 TEST_F(CeresRefinementTest, ScaledManifoldJacobianMatchesPlus) {
   Vector6d scale;
   scale << 0.002, 0.003, 0.004, 1.5, 2.0, 20.0;
-  const ScaledSe3Manifold manifold(scale);
+  const ScaledSo3R3Manifold manifold(scale);
   const PoseParameters x = PoseToParameters(truth_);
   Eigen::Matrix<double, 7, 6, Eigen::RowMajor> jacobian;
   ASSERT_TRUE(manifold.PlusJacobian(x.data(), jacobian.data()));
@@ -191,7 +191,7 @@ TEST_F(CeresRefinementTest, StencilGradientEqualsCeresNumericGradient) {
   // A small stencil step: on a smooth energy both must agree closely.
   ceres::GradientProblem stencil(
       new StencilEnergyFunction(observation_, energy, scale, 1e-3, 1000),
-      new ScaledSe3Manifold(scale));
+      new ScaledSo3R3Manifold(scale));
   ceres::NumericDiffOptions options;
   options.relative_step_size = 1e-7;
   ceres::GradientProblem reference(
@@ -199,7 +199,7 @@ TEST_F(CeresRefinementTest, StencilGradientEqualsCeresNumericGradient) {
                                                ceres::CENTRAL, 7>(
           new AmbientToyFunctor{&energy, &observation_}, ceres::TAKE_OWNERSHIP,
           options),
-      new ScaledSe3Manifold(scale));
+      new ScaledSo3R3Manifold(scale));
 
   const PoseParameters x = PoseToParameters(at);
   double cost_stencil = 0.0, cost_reference = 0.0;

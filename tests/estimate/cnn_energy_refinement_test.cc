@@ -11,7 +11,7 @@
 #include "posesynth/core/se3.h"
 #include "posesynth/energy/cnn_energy.h"
 #include "posesynth/estimate/ceres_refinement.h"
-#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/estimate/refinement_scheme_factory.h"
 
 namespace posesynth {
 namespace {

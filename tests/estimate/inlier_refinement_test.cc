@@ -5,7 +5,7 @@
 #include "../energy/synthetic_frame_testing.h"
 #include "posesynth/core/error.h"
 #include "posesynth/energy/brachmann_energy.h"
-#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/estimate/refinement_scheme_factory.h"
 #include "posesynth/eval/pose_errors.h"
 
 namespace posesynth {

@@ -9,7 +9,7 @@
 
 #include "../energy/synthetic_frame_testing.h"
 #include "posesynth/energy/brachmann_energy.h"
-#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/estimate/refinement_scheme_factory.h"
 
 namespace posesynth {
 namespace {

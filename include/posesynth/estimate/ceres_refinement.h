@@ -8,9 +8,9 @@
 #include "posesynth/core/camera.h"
 #include "posesynth/core/pose.h"
 #include "posesynth/core/se3.h"
-#include "posesynth/core/se3_manifold.h"
+#include "posesynth/core/so3_r3_manifold.h"
 #include "posesynth/energy/energy.h"
-#include "posesynth/estimate/refinement_scheme.h"
+#include "posesynth/estimate/scored_pose.h"
 
 namespace posesynth {
 
@@ -22,7 +22,7 @@ namespace posesynth {
 // E itself from a hypothesis.
 //
 // Parameterisation. The pose is one parameter block of 7 doubles,
-// PoseToParameters(H) = (q_x, q_y, q_z, q_w, t_mm), on Se3Manifold
+// PoseToParameters(H) = (q_x, q_y, q_z, q_w, t_mm), on So3R3Manifold
 // (SO(3) x R^3, Ceres' EigenQuaternionManifold x EuclideanManifold<3>):
 //   Plus(x, d) = ([cos|w|, sin|w| w/|w|] * q,  t + v),   d = (w, v),
 // i.e. R' = exp(2 w) R (a rotation by 2|w| rad about the camera axis w/|w|,
@@ -41,7 +41,7 @@ namespace posesynth {
 //                      points lie from the optical axis
 //   rotation:          f r da / z = 1 px      =>  da = z / (f r)     rad,
 //                      s = da / 2 (Ceres' half-angle units)
-// (ScaledSe3Manifold). S is fixed at the start pose of each refinement; its
+// (ScaledSo3R3Manifold). S is fixed at the start pose of each refinement; its
 // diagonal also preconditions L-BFGS, whose raw Hessian in (rad, mm) would be
 // conditioned like (z/r)^2 ~ 1e2 between lateral and depth motion and far
 // worse between rotation and translation.
@@ -83,11 +83,11 @@ struct CeresRefinementOptions {
 Vector6d PixelScaleTangentSteps(const Camera& camera, const Pose& pose,
                                 double diameter_mm);
 
-// Se3Manifold with its tangent scaled by S = diag(scale):
-//   Plus(x, u) = Se3.Plus(x, S u),   Minus(y, x) = S^-1 Se3.Minus(y, x).
-class ScaledSe3Manifold final : public ceres::Manifold {
+// So3R3Manifold M with its tangent scaled by S = diag(scale):
+//   Plus(x, u) = M.Plus(x, S u),   Minus(y, x) = S^-1 M.Minus(y, x).
+class ScaledSo3R3Manifold final : public ceres::Manifold {
  public:
-  explicit ScaledSe3Manifold(const Vector6d& scale);  // scale_i > 0
+  explicit ScaledSo3R3Manifold(const Vector6d& scale);  // scale_i > 0
 
   int AmbientSize() const override { return kPoseParameterSize; }
   int TangentSize() const override { return kPoseTangentSize; }
@@ -100,7 +100,7 @@ class ScaledSe3Manifold final : public ceres::Manifold {
   const Vector6d& scale() const { return scale_; }
 
  private:
-  Se3Manifold se3_;
+  So3R3Manifold so3_r3_;
   Vector6d scale_;
 };
 
@@ -131,7 +131,7 @@ class StencilEnergyFunction final : public ceres::FirstOrderFunction {
  private:
   const Observation& observation_;
   Energy& energy_;
-  ScaledSe3Manifold manifold_;
+  ScaledSo3R3Manifold manifold_;
   double stencil_step_;
   int max_energy_evaluations_;
   mutable int energy_evaluations_ = 0;

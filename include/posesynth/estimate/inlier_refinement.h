@@ -6,7 +6,7 @@
 
 #include "posesynth/energy/object_renderer.h"
 #include "posesynth/estimate/refinement_scheme.h"
-#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/estimate/refinement_scheme_factory.h"
 
 namespace posesynth {
 

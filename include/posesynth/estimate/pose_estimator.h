@@ -9,7 +9,7 @@
 #include "posesynth/energy/energy.h"
 #include "posesynth/estimate/hypothesis_generator.h"
 #include "posesynth/estimate/refinement_scheme.h"
-#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/estimate/refinement_scheme_factory.h"
 
 namespace posesynth {
 

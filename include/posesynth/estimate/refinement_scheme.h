@@ -3,17 +3,11 @@
 #include <string>
 #include <vector>
 
-#include "posesynth/core/pose.h"
 #include "posesynth/core/rng.h"
 #include "posesynth/energy/energy.h"
+#include "posesynth/estimate/scored_pose.h"
 
 namespace posesynth {
-
-// A pose with its energy.
-struct ScoredPose {
-  Pose pose;
-  double energy = 0.0;
-};
 
 // What follows the RANSAC hypothesis stage of the PoseEstimator: from the
 // scored hypotheses (sorted by increasing energy) to the final estimate.

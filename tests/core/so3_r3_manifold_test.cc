@@ -1,4 +1,4 @@
-#include "posesynth/core/se3_manifold.h"
+#include "posesynth/core/so3_r3_manifold.h"
 
 #include <gtest/gtest.h>
 
@@ -17,14 +17,14 @@ Pose RandomPose(Rng& rng) {
                               rng.Uniform(400, 1500)));
 }
 
-TEST(Se3ManifoldTest, SizesAreQuaternionPlusTranslation) {
-  Se3Manifold manifold;
+TEST(So3R3ManifoldTest, SizesAreQuaternionPlusTranslation) {
+  So3R3Manifold manifold;
   EXPECT_EQ(manifold.AmbientSize(), kPoseParameterSize);
   EXPECT_EQ(manifold.TangentSize(), kPoseTangentSize);
 }
 
-TEST(Se3ManifoldTest, PlusOfMinusRecoversTarget) {
-  Se3Manifold manifold;
+TEST(So3R3ManifoldTest, PlusOfMinusRecoversTarget) {
+  So3R3Manifold manifold;
   Rng rng(3);
   for (int i = 0; i < 1000; ++i) {
     const PoseParameters x = PoseToParameters(RandomPose(rng));
@@ -40,8 +40,8 @@ TEST(Se3ManifoldTest, PlusOfMinusRecoversTarget) {
   }
 }
 
-TEST(Se3ManifoldTest, QuaternionStaysUnitUnderManyPlusSteps) {
-  Se3Manifold manifold;
+TEST(So3R3ManifoldTest, QuaternionStaysUnitUnderManyPlusSteps) {
+  So3R3Manifold manifold;
   Rng rng(5);
   PoseParameters x = PoseToParameters(RandomPose(rng));
   for (int i = 0; i < 10000; ++i) {
@@ -54,7 +54,7 @@ TEST(Se3ManifoldTest, QuaternionStaysUnitUnderManyPlusSteps) {
   EXPECT_NEAR(Eigen::Vector4d(x[0], x[1], x[2], x[3]).norm(), 1.0, 1e-9);
 }
 
-TEST(Se3ManifoldTest, ParametersRoundTripAndRejectZeroQuaternion) {
+TEST(So3R3ManifoldTest, ParametersRoundTripAndRejectZeroQuaternion) {
   Rng rng(9);
   const Pose pose = RandomPose(rng);
   const Pose back = PoseFromParameters(PoseToParameters(pose).data());

@@ -1,4 +1,4 @@
-#include "posesynth/core/se3_manifold.h"
+#include "posesynth/core/so3_r3_manifold.h"
 
 #include <Eigen/Geometry>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "posesynth/estimate/refinement_schemes.h"
+#include "posesynth/estimate/refinement_scheme_factory.h"
 
 #include "posesynth/core/error.h"
 #include "posesynth/estimate/ceres_scheme.h"

@@ -15,8 +15,8 @@ namespace posesynth {
 // size 6. (This is the product manifold, not SE(3)'s group exponential; both
 // are retractions, and this one keeps rotation and translation steps
 // independent, which suits numeric differentiation.)
-using Se3Manifold = ceres::ProductManifold<ceres::EigenQuaternionManifold,
-                                           ceres::EuclideanManifold<3>>;
+using So3R3Manifold = ceres::ProductManifold<ceres::EigenQuaternionManifold,
+                                             ceres::EuclideanManifold<3>>;
 
 constexpr int kPoseParameterSize = 7;
 constexpr int kPoseTangentSize = 6;
