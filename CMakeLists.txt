@@ -75,7 +75,7 @@ posesynth_module(eval PUBLIC posesynth_io PRIVATE nanoflann::nanoflann
 posesynth_module(render PUBLIC posesynth_io PRIVATE ${OSMESA_LIBRARIES}
                  meshoptimizer::meshoptimizer)
 posesynth_module(synth PUBLIC posesynth_render posesynth_io
-                 PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+                 PRIVATE OpenMP::OpenMP_CXX)
 posesynth_module(forest PUBLIC posesynth_io posesynth_render PRIVATE OpenMP::OpenMP_CXX
                  ZLIB::ZLIB)
 # The forest's feature probes round with floor(), one instruction (roundss)

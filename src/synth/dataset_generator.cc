@@ -12,7 +12,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -23,6 +22,7 @@
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/core/random_rotation.h"
 #include "posesynth/core/se3.h"
+#include "posesynth/io/bop_camera.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_scene.h"
 #include "posesynth/io/image_io.h"
@@ -643,19 +643,6 @@ ImageRecord RenderImage(const GeneratorConfig& config,
     record.info.push_back(info);
   }
   return record;
-}
-
-void WriteCameraJson(const std::string& path, const Camera& camera,
-                     double depth_scale) {
-  nlohmann::json j;
-  j["cx"] = camera.cx();
-  j["cy"] = camera.cy();
-  j["fx"] = camera.fx();
-  j["fy"] = camera.fy();
-  j["width"] = camera.width();
-  j["height"] = camera.height();
-  j["depth_scale"] = depth_scale;
-  WriteFileAtomically(path, j.dump(1) + "\n");
 }
 
 // Copies the file from onto to whole or not at all: into to + ".partial",
