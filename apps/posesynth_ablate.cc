@@ -34,6 +34,7 @@
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/render_allocator.h"
 
 DEFINE_string(ablate_schemes, "",
               "comma-separated refinement schemes; empty: every scheme");
@@ -151,5 +152,9 @@ int main(int argc, char** argv) {
       "posesynth_ablate",
       "runs every refinement scheme on the same hypotheses and prints the "
       "ablation table (see the file's header)",
-      argc, argv, [] { return posesynth::Run(); });
+      argc, argv, [] {
+        // The energies render every pose they score.
+        posesynth::ConfigureAllocatorForRendering();
+        return posesynth::Run();
+      });
 }

@@ -26,6 +26,7 @@
 #include "posesynth/eval/color_statistics.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/mesh.h"
+#include "posesynth/render/render_allocator.h"
 #include "posesynth/render/renderer.h"
 
 DEFINE_string(dataset, "", "Root of a dataset in the BOP layout.");
@@ -145,6 +146,8 @@ int main(int argc, char** argv) {
       argc, argv, [] {
         LOG(INFO) << "posesynth_color_stats: deterministic, no seed\n"
                   << gflags::CommandlineFlagsIntoString();
+        // Renders each instance's silhouette.
+        posesynth::ConfigureAllocatorForRendering();
         return posesynth::Run();
       });
 }

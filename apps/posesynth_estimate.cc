@@ -42,6 +42,7 @@
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_results.h"
 #include "posesynth/io/image_io.h"
+#include "posesynth/render/render_allocator.h"
 #include "posesynth/render/renderer.h"
 
 DEFINE_string(output, "results.csv",
@@ -243,6 +244,8 @@ int main(int argc, char** argv) {
       "posesynth_estimate --dataset=ROOT --forest=FILE [--split=test] "
       "[--energy=brachmann] [--refinement=inlier] [--output=results.csv]",
       argc, argv, [] {
+        // The energies render every pose they score.
+        posesynth::ConfigureAllocatorForRendering();
         if (FLAGS_energy == "cnn") {
           // Frames run in parallel, each network with its share of the cores.
           const int cores =

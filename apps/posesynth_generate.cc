@@ -15,6 +15,7 @@
 #include "app_flags.h"
 #include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
+#include "posesynth/render/render_allocator.h"
 #include "posesynth/synth/dataset_generator.h"
 
 DEFINE_string(synth_models_root, "data/lmo",
@@ -193,5 +194,9 @@ int main(int argc, char** argv) {
       "posesynth_generate",
       "Writes a synthetic BOP dataset: --synth_split=train (each object alone "
       "over clutter) or test (cluttered, occluded table scenes).",
-      argc, argv, Run);
+      argc, argv, [] {
+        // Renders every image.
+        posesynth::ConfigureAllocatorForRendering();
+        return Run();
+      });
 }

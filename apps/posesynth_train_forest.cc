@@ -31,6 +31,7 @@
 #include "posesynth/forest/forest_training_data.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/image_io.h"
+#include "posesynth/render/render_allocator.h"
 
 DEFINE_string(forest_dataset, "", "BOP dataset root (required)");
 DEFINE_string(forest_obj_ids, "",
@@ -298,5 +299,9 @@ int main(int argc, char** argv) {
       "train split and evaluates it on a held-out split. Training does not "
       "resume: the forest is written once all its trees are trained, and an "
       "interrupted run restarts from the first tree.",
-      argc, argv, [] { return posesynth::Run(); });
+      argc, argv, [] {
+        // Renders the ground-truth object coordinates of every image.
+        posesynth::ConfigureAllocatorForRendering();
+        return posesynth::Run();
+      });
 }

@@ -32,6 +32,7 @@
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/render_allocator.h"
 
 DEFINE_string(dataset, "", "BOP dataset root of the validation split");
 DEFINE_string(split, "test", "validation split");
@@ -207,5 +208,9 @@ int main(int argc, char** argv) {
   return posesynth::RunApp(
       "posesynth_tune_energy",
       "posesynth_tune_energy --dataset=ROOT --forest=FILE [--split=test]", argc,
-      argv, [] { return posesynth::Run(); });
+      argv, [] {
+        // The energies render every pose they score.
+        posesynth::ConfigureAllocatorForRendering();
+        return posesynth::Run();
+      });
 }

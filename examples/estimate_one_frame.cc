@@ -22,6 +22,7 @@
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/render_allocator.h"
 
 namespace posesynth {
 namespace {
@@ -88,6 +89,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    // The energy renders every pose it scores.
+    posesynth::ConfigureAllocatorForRendering();
     return posesynth::Run(argc, argv);
   } catch (const std::exception& error) {  // posesynth::Error names the file
     std::fprintf(stderr, "%s: %s\n", argv[0], error.what());

@@ -4,7 +4,6 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 #include <GL/osmesa.h>
-#include <malloc.h>
 #include <meshoptimizer.h>
 
 #include <Eigen/Geometry>
@@ -23,18 +22,6 @@ namespace {
 constexpr double kNearMm = 10.0;
 constexpr double kFarMm = 10000.0;
 constexpr float kDefaultGrey = 0.7f;
-
-// llvmpipe allocates its vertex and binning buffers per draw; glibc would map
-// and unmap them every time (and fault their pages in again), measured 6x
-// slower at 40k triangles. Freed memory is kept instead, as for libtorch
-// (cnn/torch_runtime.h).
-void KeepFreedMemory() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_MAX, 0);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  });
-}
 
 // Context creation and destruction touch Mesa's process-wide state (the
 // screen shared by all OSMesa contexts); they are serialised.
@@ -452,7 +439,6 @@ Renderer::Renderer(int max_width, int max_height) : impl_(new Impl) {
   }
   impl_->max_width = max_width;
   impl_->max_height = max_height;
-  KeepFreedMemory();
   impl_->CreateContext();
   try {
     impl_->MakeCurrent();

@@ -15,6 +15,7 @@
 
 #include "posesynth/energy/window.h"
 #include "posesynth/io/mesh.h"
+#include "posesynth/render/render_allocator.h"
 #include "posesynth/render/renderer.h"
 
 namespace posesynth {
@@ -47,6 +48,8 @@ Pose BenchmarkPose() {
 }
 
 void RunRenders(benchmark::State& state, bool window_only) {
+  // As the programs render (5x faster at 40k triangles than without).
+  ConfigureAllocatorForRendering();
   const Mesh& mesh = DecimatedModel(static_cast<int>(state.range(0)));
   const Camera camera = LmoCamera();
   const Pose pose = BenchmarkPose();

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 
+#include "posesynth/render/render_allocator.h"
 #include "posesynth/synth/dataset_generator.h"
 
 namespace posesynth {
@@ -26,6 +27,7 @@ GeneratorConfig BenchmarkConfig(int images) {
 }
 
 void BM_GenerateTestSplit(benchmark::State& state) {
+  ConfigureAllocatorForRendering();  // as posesynth_generate renders
   const GeneratorConfig config =
       BenchmarkConfig(static_cast<int>(state.range(0)));
   const std::string root =
@@ -44,6 +46,7 @@ BENCHMARK(BM_GenerateTestSplit)
     ->UseRealTime();
 
 void BM_GenerateTrainSplit(benchmark::State& state) {
+  ConfigureAllocatorForRendering();  // as posesynth_generate renders
   GeneratorConfig config = BenchmarkConfig(static_cast<int>(state.range(0)));
   config.obj_ids = {1};  // one target: images_per_scene images in total
   const std::string root =
