@@ -33,7 +33,11 @@
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/energy/cnn_energy.h"
+#include "posesynth/estimate/dataset_estimation.h"
+#include "posesynth/estimate/dataset_runner.h"
 #include "posesynth/estimate/pose_estimator.h"
+#include "posesynth/eval/evaluation.h"
+#include "posesynth/eval/evaluation_summary.h"
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
@@ -155,10 +159,8 @@ bool FrameShows(const Frame& frame, const std::map<int, KnownObject>& objects,
   return false;
 }
 
-// The instances of the objects in the split, with their forest
-// predictions: in the first max_images images of the split, or with `draw`
-// in max_images images drawn from it at random (the paper's validation:
-// "100 randomly selected frames"). max_images 0: every image.
+// The instances of the objects in the first max_images images of the split
+// (0: every image), with their forest predictions.
 // Refuses, before memory runs out, a set whose stored forest predictions
 // (one frame's, prediction_bytes, times the frames) would take more than
 // three quarters of the machine's memory, naming the flag that caps it.
@@ -184,19 +186,13 @@ void CheckPredictionsFit(const std::string& split, size_t num_frames,
 
 std::vector<StoredInstance> LoadInstances(
     const BopDataset& dataset, const std::string& split, int max_images,
-    Rng* draw, const std::map<int, KnownObject>& objects, const Forest& forest,
+    const std::map<int, KnownObject>& objects, const Forest& forest,
     const std::string& label, const std::string& max_images_flag) {
-  std::vector<std::pair<int, int>> ids;
-  for (int scene : dataset.SceneIds(split))
-    for (int image : dataset.ImageIds(split, scene))
-      ids.push_back({scene, image});
-  if (draw) std::shuffle(ids.begin(), ids.end(), draw->engine());
-  if (max_images > 0 && static_cast<int>(ids.size()) > max_images)
-    ids.resize(max_images);
-  if (draw) std::sort(ids.begin(), ids.end());
+  const std::vector<FrameToRun> ids = ListFrames(dataset, split, max_images);
   std::vector<StoredInstance> instances;
   ProgressBar progress(static_cast<int64_t>(ids.size()), label, "img");
-  for (const auto& [scene, image] : ids) {
+  for (const FrameToRun& id : ids) {
+    const int scene = id.scene_id, image = id.im_id;
     progress.Advance();
     auto stored = std::make_shared<StoredFrame>();
     stored->frame = dataset.LoadFrame(split, scene, image);
@@ -261,19 +257,45 @@ int Run() {
   const std::map<int, KnownObject> train_objects = LoadObjects(
       train_dataset, ParseIdList("cnn_train_obj_ids", FLAGS_cnn_train_obj_ids),
       "cnn_train_obj_ids");
-  const std::map<int, KnownObject> val_objects = LoadObjects(
-      val_dataset, ParseIdList("cnn_val_obj_ids", FLAGS_cnn_val_obj_ids),
-      "cnn_val_obj_ids");
+  const std::vector<int> val_obj_ids =
+      ParseIdList("cnn_val_obj_ids", FLAGS_cnn_val_obj_ids);
+  std::map<int, ObjectModel> val_models;
+  for (int obj_id : val_obj_ids) {
+    val_models[obj_id] = val_dataset.LoadModel(obj_id);
+  }
   const std::vector<StoredInstance> train_images = LoadInstances(
-      train_dataset, FLAGS_cnn_train_split, FLAGS_cnn_train_max_images, nullptr,
+      train_dataset, FLAGS_cnn_train_split, FLAGS_cnn_train_max_images,
       train_objects, forest, "training images", "cnn_train_max_images");
+  // Sec. 4.2: validation on "100 randomly selected frames", drawn once; the
+  // instances of the validation objects in them.
+  std::vector<FrameToRun> val_frames =
+      ListFrames(val_dataset, FLAGS_cnn_val_split);
   Rng validation_draw = Rng(FLAGS_cnn_seed).Fork(2);
-  const std::vector<StoredInstance> val_images =
-      LoadInstances(val_dataset, FLAGS_cnn_val_split, FLAGS_cnn_val_max_images,
-                    &validation_draw, val_objects, forest, "validation images",
-                    "cnn_val_max_images");
-  LOG(INFO) << train_images.size() << " training instances, "
-            << val_images.size() << " validation instances";
+  std::shuffle(val_frames.begin(), val_frames.end(), validation_draw.engine());
+  if (FLAGS_cnn_val_max_images > 0 &&
+      static_cast<int>(val_frames.size()) > FLAGS_cnn_val_max_images) {
+    val_frames.resize(FLAGS_cnn_val_max_images);
+  }
+  std::sort(val_frames.begin(), val_frames.end(),
+            [](const FrameToRun& a, const FrameToRun& b) {
+              return a.index < b.index;
+            });
+  val_frames = SelectInstances(val_dataset, FLAGS_cnn_val_split, val_frames,
+                               val_obj_ids);
+  EvaluationOptions val_evaluation;
+  val_evaluation.split = FLAGS_cnn_val_split;
+  val_evaluation.obj_ids = val_obj_ids;
+  size_t val_instances = 0;
+  for (const FrameToRun& frame : val_frames) {
+    val_evaluation.images.insert({frame.scene_id, frame.im_id});
+    val_instances += frame.gt_indices ? frame.gt_indices->size() : 0;
+  }
+  if (val_instances == 0) {
+    throw Error(val_dataset.root() + "/" + FLAGS_cnn_val_split +
+                ": no drawn image shows any of the validation objects");
+  }
+  LOG(INFO) << train_images.size() << " training instances, " << val_instances
+            << " validation instances in " << val_frames.size() << " images";
 
   CnnArchitecture architecture;
   architecture.input_size_px = FLAGS_cnn_input_px;
@@ -349,24 +371,29 @@ int Run() {
     for (const ScoredPose& hypothesis : hypotheses) add(hypothesis.pose);
     return start;
   };
+  // The validation runs the library's dataset runner with the current
+  // weights (the forest predicts each frame again: nothing is kept between
+  // validations) and is judged by eval, as posesynth_estimate's.
+  DatasetRunInputs val_inputs;
+  val_inputs.dataset = &val_dataset;
+  val_inputs.split = FLAGS_cnn_val_split;
+  val_inputs.forest = &forest;
+  val_inputs.models = &val_models;
+  val_inputs.progress_label = "validating";
   auto validator = [&]() {
-    int correct = 0;
-    Rng validation_rng = Rng(FLAGS_cnn_seed).Fork(1);
-    ProgressBar progress(static_cast<int64_t>(val_images.size()), "validating",
-                         "img");
-    for (size_t i = 0; i < val_images.size(); ++i, progress.Advance()) {
-      Rng rng = validation_rng.Fork(i);
-      try {
-        const Pose estimate =
-            estimator.Estimate(val_images[i].observation, rng).estimate.pose;
-        correct += val_images[i].object->errors->IsCorrect(estimate,
-                                                           val_images[i].truth);
-      } catch (const Error&) {
-        // no hypothesis: counted as wrong
-      }
-    }
-    const int instances = static_cast<int>(val_images.size());
-    return Validation{100.0 * correct / instances, instances};
+    const DatasetEstimates estimates = EstimateDataset(
+        val_inputs, val_frames, Rng(FLAGS_cnn_seed).Fork(1).seed(), [&]() {
+          EstimatorThread thread;
+          thread.estimator = std::make_unique<PoseEstimator>(
+              EstimatorConfigFromFlags(), energy, search_energy.get());
+          return thread;
+        });
+    const AccuracyCount all =
+        Summarize(EvaluatePoseEstimates(val_dataset, estimates.Results(),
+                                        val_evaluation))
+            .all_instances;
+    return Validation{100.0 * all.num_correct / all.num_instances,
+                      all.num_instances};
   };
 
   TrainerConfig config;
