@@ -112,8 +112,8 @@ DEFINE_uint64(cnn_seed, 1, "seed of initial weights and training");
 namespace posesynth {
 namespace {
 
-// One object of a set (training or validation): its model, the eval mesh
-// that judges a pose of it, its id.
+// A training object: its model, the eval mesh that judges a pose of it
+// (which of the search's poses are correct), its id.
 struct KnownObject {
   int obj_id = 0;
   ObjectModel model;
@@ -159,8 +159,6 @@ bool FrameShows(const Frame& frame, const std::map<int, KnownObject>& objects,
   return false;
 }
 
-// The instances of the objects in the first max_images images of the split
-// (0: every image), with their forest predictions.
 // Refuses, before memory runs out, a set whose stored forest predictions
 // (one frame's, prediction_bytes, times the frames) would take more than
 // three quarters of the machine's memory, naming the flag that caps it.
@@ -184,6 +182,8 @@ void CheckPredictionsFit(const std::string& split, size_t num_frames,
   }
 }
 
+// The instances of the objects in the first max_images images of the split
+// (0: every image), with their forest predictions.
 std::vector<StoredInstance> LoadInstances(
     const BopDataset& dataset, const std::string& split, int max_images,
     const std::map<int, KnownObject>& objects, const Forest& forest,

@@ -354,6 +354,36 @@ TEST_F(MaximumLikelihoodTrainerTest, SearchNegativesPushFarCandidatesUp) {
       Error);
 }
 
+TEST_F(MaximumLikelihoodTrainerTest, SearchPositivesJoinTheTruth) {
+  // The first step's logged share is that of the positives among P u S, on
+  // the same network and chain: a correct candidate beside H_gt adds to it
+  // when search_positives lets it in, and nothing when it is 0.
+  const std::vector<TrainingExample> examples = ToyExamples(1, 17);
+  Rng rng(3);
+  const Pose truth = examples[0].ground_truth;
+  const std::vector<Pose> right = {Perturbed(truth, 0.02, 1.0, rng)};
+  const std::vector<Pose> wrong = {Perturbed(truth, 1.5, 30.0, rng),
+                                   Perturbed(truth, 1.5, 30.0, rng)};
+  auto first_share = [&](int search_positives) {
+    Rng init(6);
+    EnergyNetwork network(TinyArchitecture(), init);
+    TrainerConfig config = ToyConfig("", 1);
+    config.search_negatives = 2;
+    config.search_positives = search_positives;
+    MaximumLikelihoodTrainer trainer(
+        config, network, examples,
+        [&](int, Rng&) {
+          return MaximumLikelihoodTrainer::ChainStart{truth, wrong, right};
+        },
+        [] { return Validation{}; });
+    return trainer.Run(5).log.at(0).search_truth_share;
+  };
+  const double truth_alone = first_share(0);
+  EXPECT_GT(truth_alone, 0.0);
+  EXPECT_GT(first_share(1), truth_alone);
+  EXPECT_EQ(first_share(0), truth_alone);
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, GradientEqualsFiniteDifferenceOfLoss) {
   // L(theta) = E(H_gt) - (1/N) sum_k E(H_k) over a fixed sample set with
   // repeats (as a Metropolis chain has), by central differences.
