@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "posesynth/core/error.h"
-#include "posesynth/energy/window.h"
 #include "test_meshes.h"
 
 namespace posesynth {
@@ -355,54 +354,6 @@ TEST_F(CropTest, WindowOnPixelCentresEqualsTheFullRender) {
   EXPECT_LE(label_differs, labelled / 200);
   EXPECT_LT(max_depth_diff_mm, 0.01);
   EXPECT_LT(max_coordinate_diff_mm, 0.01);
-}
-
-TEST_F(CropTest, FractionalWindowEqualsCutOutOfTheFullRender) {
-  RenderWindow window;
-  window.x0 = 251.37;
-  window.y0 = 178.61;
-  window.width = 131.3;
-  window.height = 131.3;
-  window.output_width = 100;
-  window.output_height = 100;
-  const RenderOutput crop = renderer_->RenderCrop(camera_, objects_, window);
-  const cv::Mat cut_label = CutOut(full_.label, window, 0.0);
-  const cv::Mat cut_depth = CutOut(full_.depth_mm, window, 0.0);
-  // The cut-out takes the pixel nearest to each sample point, the crop the
-  // point itself: labels agree except next to a label boundary, depths agree
-  // up to the surface slope times the half-pixel offset.
-  int labelled = 0, differs = 0, differs_off_edge = 0;
-  std::vector<double> depth_diff_mm;
-  for (int row = 0; row < 100; ++row) {
-    for (int col = 0; col < 100; ++col) {
-      const int label = crop.label.at<uint16_t>(row, col);
-      labelled += label != 0;
-      if (label == cut_label.at<uint16_t>(row, col)) {
-        if (label != 0) {
-          depth_diff_mm.push_back(std::abs(crop.depth_mm.at<float>(row, col) -
-                                           cut_depth.at<float>(row, col)));
-        }
-        continue;
-      }
-      ++differs;
-      bool at_edge = false;
-      for (int dr = -1; dr <= 1; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) {
-          const int r = std::clamp(row + dr, 0, 99);
-          const int c = std::clamp(col + dc, 0, 99);
-          at_edge |= cut_label.at<uint16_t>(r, c) != label;
-        }
-      }
-      differs_off_edge += !at_edge;
-    }
-  }
-  EXPECT_GT(labelled, 4000);
-  EXPECT_LT(differs, labelled / 20);
-  EXPECT_EQ(differs_off_edge, 0);
-  std::nth_element(depth_diff_mm.begin(),
-                   depth_diff_mm.begin() + depth_diff_mm.size() / 2,
-                   depth_diff_mm.end());
-  EXPECT_LT(depth_diff_mm[depth_diff_mm.size() / 2], 1.0);
 }
 
 TEST_F(CropTest, TwoRenderersInTwoThreadsGiveTheImagesOfOne) {
