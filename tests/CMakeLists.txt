@@ -1,13 +1,47 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The shared test data (tests/data_programs/make_test_data.cc): generated once
+# per ctest run by a fixture's set-up test into test_fixtures/<kind>, then
+# only read by the tests, which find it through POSESYNTH_TEST_FIXTURES_DIR
+# (a test program run by hand, without it, runs the program itself:
+# tests/shared_test_data.h). The program links synth and forest, which
+# generate and train the data, so that the test programs need not.
+set(POSESYNTH_TEST_FIXTURES_DIR ${PROJECT_BINARY_DIR}/test_fixtures)
+add_executable(posesynth_make_test_data data_programs/make_test_data.cc)
+target_compile_options(posesynth_make_test_data PRIVATE ${POSESYNTH_WARNINGS})
+target_link_libraries(posesynth_make_test_data PRIVATE posesynth_synth
+                      posesynth_forest)
+target_compile_definitions(posesynth_make_test_data PRIVATE
+    POSESYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# One set-up test, TestData.<kind>, per kind of data; a module's test program
+# requires the one fixture <module>_data, whose set-up tests make every kind
+# it reads (one name: gtest_discover_tests's PROPERTIES take no list value).
+set(POSESYNTH_TEST_DATA_KINDS tiny_estimation train_forest_app forest_bop
+    train_cnn_app)
+set(POSESYNTH_TEST_DATA_FIXTURE_tiny_estimation estimate_data)
+set(POSESYNTH_TEST_DATA_FIXTURE_train_forest_app forest_data)
+set(POSESYNTH_TEST_DATA_FIXTURE_forest_bop forest_data)
+set(POSESYNTH_TEST_DATA_FIXTURE_train_cnn_app train_data)
+set(POSESYNTH_TEST_DATA_FIXTURES)
+foreach(kind ${POSESYNTH_TEST_DATA_KINDS})
+  set(fixture ${POSESYNTH_TEST_DATA_FIXTURE_${kind}})
+  string(REGEX REPLACE "_data$" "" label ${fixture})
+  add_test(NAME TestData.${kind}
+           COMMAND posesynth_make_test_data ${kind}
+                   ${POSESYNTH_TEST_FIXTURES_DIR}/${kind})
+  set_tests_properties(TestData.${kind} PROPERTIES FIXTURES_SETUP ${fixture}
+                       LABELS ${label})
+  list(APPEND POSESYNTH_TEST_DATA_FIXTURES ${fixture})
+endforeach()
+
 # tests/<module>/*_test.cc form the test program posesynth_<module>_tests.
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${test_dirs})
   get_filename_component(module ${dir} NAME)
   if(NOT IS_DIRECTORY ${dir} OR module STREQUAL "data" OR module STREQUAL "benchmarks"
-     OR module STREQUAL "install")
+     OR module STREQUAL "install" OR module STREQUAL "data_programs")
     continue()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${dir}/*_test.cc ${dir}/*_testing.cc)
@@ -25,11 +59,18 @@ foreach(dir ${test_dirs})
   target_compile_definitions(${target} PRIVATE
       POSESYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       POSESYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      POSESYNTH_BINARY_DIR="${PROJECT_BINARY_DIR}")
+      POSESYNTH_BINARY_DIR="${PROJECT_BINARY_DIR}"
+      POSESYNTH_MAKE_TEST_DATA="$<TARGET_FILE:posesynth_make_test_data>")
   # Labelled by module: ctest -L '^(core|io)$' runs those modules' tests.
+  set(properties LABELS ${module})
+  if(${module}_data IN_LIST POSESYNTH_TEST_DATA_FIXTURES)
+    add_dependencies(${target} posesynth_make_test_data)
+    list(APPEND properties FIXTURES_REQUIRED ${module}_data ENVIRONMENT
+         POSESYNTH_TEST_FIXTURES_DIR=${POSESYNTH_TEST_FIXTURES_DIR})
+  endif()
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-                       PROPERTIES LABELS ${module})
+                       PROPERTIES ${properties})
 endforeach()
 
 if(TARGET posesynth_estimate_tests AND TARGET app_posesynth_ablate)

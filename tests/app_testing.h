@@ -14,8 +14,6 @@
 #include <string>
 #include <vector>
 
-#include "posesynth/synth/dataset_generator.h"
-
 namespace posesynth {
 namespace testing {
 
@@ -102,27 +100,6 @@ inline std::string ProcessTestDir(const std::string& name) {
                           std::to_string(getpid());
   std::filesystem::remove_all(dir);
   return dir;
-}
-
-// The generator settings of the programs' tests: 160x120 tables of the
-// objects obj_ids of models_root, meshes decimated to 3000 triangles, 3
-// boxes and cylinders, one distractor model per table, cameras 0.5-0.7 m
-// away, little occlusion.
-inline GeneratorConfig TinyTablesConfig(const std::string& models_root,
-                                        const std::vector<int>& obj_ids) {
-  GeneratorConfig config;
-  config.models_root = models_root;
-  config.obj_ids = obj_ids;
-  config.num_primitives = 3;
-  config.num_background_textures = 2;
-  config.max_render_triangles = 3000;
-  config.camera = KinectCamera(160, 120);
-  config.num_threads = 2;
-  config.test.distractors_per_scene = 1;
-  config.test.min_camera_distance_mm = 500.0;
-  config.test.max_camera_distance_mm = 700.0;
-  config.test.occlusion_level = 0.2;
-  return config;
 }
 
 }  // namespace testing

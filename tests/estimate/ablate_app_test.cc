@@ -24,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kApp = POSESYNTH_BINARY_DIR "/posesynth_ablate";
-constexpr int kObjId = 5;  // LM-O can
+constexpr int kObjId = testing::kTinyEstimationObjId;  // LM-O can
 
 using testing::ReadText;
 
@@ -78,19 +78,23 @@ std::vector<InstanceRow> ReadInstances(const std::string& path) {
 class AblateAppTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    // The tiny data are shared and only read; outputs go to dir_.
+    *data_ = testing::TinyEstimationData();
+    *num_instances_ = testing::CountTestInstances(*data_ + "/dataset", kObjId);
     *dir_ = testing::ProcessTestDir("ablate_app_test");
-    *num_instances_ = testing::MakeTinyEstimationData(*dir_, kObjId);
+    fs::create_directories(*dir_);
   }
   static void TearDownTestSuite() { fs::remove_all(*dir_); }
 
   static std::string Flags() {
-    return "--dataset=" + *dir_ + "/dataset --forest=" + *dir_ +
+    return "--dataset=" + *data_ + "/dataset --forest=" + *data_ +
            "/forest.bin --energy=brachmann --num_hypotheses=64"
            " --threads=2 --seed=7 --ceres_max_iterations=3"
            " --ceres_max_energy_evaluations=40 --ceres_num_starts=2"
            " --anneal_num_chains=2 --anneal_steps=10";
   }
 
+  static inline std::string* data_ = new std::string();
   static inline std::string* dir_ = new std::string();
   static inline int* num_instances_ = new int(0);
 };

@@ -23,19 +23,18 @@
 namespace posesynth {
 namespace {
 
-constexpr int kObjId = 5;  // LM-O can
+constexpr int kObjId = testing::kTinyEstimationObjId;  // LM-O can
 
 class DatasetRunnerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string(testing::ProcessTestDir("dataset_runner_test"));
-    testing::MakeTinyEstimationData(*dir_, kObjId);
+    dir_ = new std::string(testing::TinyEstimationData());
     dataset_ = new BopDataset(*dir_ + "/dataset");
     forest_ = new Forest(Forest::Load(*dir_ + "/forest.bin"));
     models_ = new std::map<int, ObjectModel>();
     models_->emplace(kObjId, dataset_->LoadModel(kObjId));
   }
-  static void TearDownTestSuite() { std::filesystem::remove_all(*dir_); }
+  // The tiny data are shared (read only): nothing to remove.
 
   static DatasetRunInputs Inputs(int num_threads) {
     DatasetRunInputs inputs;

@@ -32,7 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kApp = POSESYNTH_BINARY_DIR "/posesynth_estimate";
-constexpr int kObjId = 5;  // LM-O can
+constexpr int kObjId = testing::kTinyEstimationObjId;  // LM-O can
 
 using testing::ReadText;
 
@@ -43,17 +43,21 @@ int RunApp(const std::string& arguments, const std::string& log) {
 class EstimateAppTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    // The tiny data are shared and only read; outputs go to dir_.
+    *data_ = testing::TinyEstimationData();
+    *num_instances_ = testing::CountTestInstances(*data_ + "/dataset", kObjId);
     *dir_ = testing::ProcessTestDir("estimate_app_test");
-    *num_instances_ = testing::MakeTinyEstimationData(*dir_, kObjId);
+    fs::create_directories(*dir_);
   }
   static void TearDownTestSuite() { fs::remove_all(*dir_); }
 
   static std::string Flags() {
-    return "--dataset=" + *dir_ + "/dataset --forest=" + *dir_ +
+    return "--dataset=" + *data_ + "/dataset --forest=" + *data_ +
            "/forest.bin --split=test --energy=brachmann --num_hypotheses=64"
            " --refinement=inlier --inlier_num_refined=4 --seed=3";
   }
 
+  static inline std::string* data_ = new std::string();
   static inline std::string* dir_ = new std::string();
   static inline int* num_instances_ = new int(0);
 };
@@ -71,7 +75,7 @@ TEST_F(EstimateAppTest, WritesRigidPosesAndAnOverlayPerFrame) {
   // The run says what it ran with.
   const std::string printed = ReadText(log);
   EXPECT_NE(printed.find("--seed=3"), std::string::npos) << printed;
-  EXPECT_NE(printed.find("--forest=" + *dir_ + "/forest.bin"),
+  EXPECT_NE(printed.find("--forest=" + *data_ + "/forest.bin"),
             std::string::npos)
       << printed;
 
@@ -122,7 +126,7 @@ TEST_F(EstimateAppTest, TheOracleChoosesTheHypothesisNearestTheTruth) {
       ReadBopResults(*dir_ + "/oracle.csv");
   ASSERT_EQ(oracle.size(), brachmann.size());
   ASSERT_FALSE(oracle.empty());
-  const BopDataset dataset(*dir_ + "/dataset");
+  const BopDataset dataset(*data_ + "/dataset");
   const PoseErrors errors(dataset.LoadEvalModel(kObjId));
   for (size_t k = 0; k < oracle.size(); ++k) {
     ASSERT_EQ(oracle[k].im_id, brachmann[k].im_id);
@@ -169,7 +173,7 @@ TEST_F(EstimateAppTest, ShardsConcatenateToTheSingleRun) {
 TEST_F(EstimateAppTest, MissingForestIsNamedAndExitsWithOne) {
   const std::string missing = *dir_ + "/no_such_forest.bin";
   const std::string log = *dir_ + "/missing_log.txt";
-  EXPECT_EQ(RunApp("--dataset=" + *dir_ + "/dataset --forest=" + missing +
+  EXPECT_EQ(RunApp("--dataset=" + *data_ + "/dataset --forest=" + missing +
                        " --output=" + *dir_ + "/unused.csv",
                    log),
             1);
@@ -312,8 +316,8 @@ TEST_F(EstimateAppTest, BadInputsAreNamedAndExitWithOne) {
     const std::string root = *dir_ + "/bad_" + c.name;
     const std::string forest = root + "/forest.bin";
     fs::remove_all(root);
-    fs::copy(*dir_ + "/dataset", root, fs::copy_options::recursive);
-    fs::copy_file(*dir_ + "/forest.bin", forest);
+    fs::copy(*data_ + "/dataset", root, fs::copy_options::recursive);
+    fs::copy_file(*data_ + "/forest.bin", forest);
     if (c.spoil) c.spoil(root, forest);
     const auto place = [&](std::string text) {
       for (const auto& [key, value] :
@@ -344,7 +348,7 @@ TEST_F(EstimateAppTest, BadInputsAreNamedAndExitWithOne) {
 TEST_F(EstimateAppTest, FramesWithoutInstancesOfTheObjectsGiveNoRows) {
   const std::string root = *dir_ + "/no_instances";
   fs::remove_all(root);
-  fs::copy(*dir_ + "/dataset", root, fs::copy_options::recursive);
+  fs::copy(*data_ + "/dataset", root, fs::copy_options::recursive);
   for (int image = 0; image < *num_instances_; ++image) {  // one each
     EditFile(root + "/test/000000/scene_gt.json", "\"obj_id\":\\s*5",
              "\"obj_id\": 1");

@@ -24,7 +24,7 @@ namespace fs = std::filesystem;
 
 const std::string kExample =
     POSESYNTH_BINARY_DIR "/examples/estimate_one_frame";
-constexpr int kObjId = 5;  // LM-O can
+constexpr int kObjId = testing::kTinyEstimationObjId;  // LM-O can
 
 using testing::ReadText;
 
@@ -41,12 +41,15 @@ std::vector<double> NumbersAfter(const std::string& text,
 }
 
 TEST(EstimateOneFrameExampleTest, PrintsAPoseAndItsAddErrorToTheTruth) {
+  // The tiny data are shared and only read; the log goes to dir.
+  const std::string data = testing::TinyEstimationData();
   const std::string dir = testing::ProcessTestDir("estimate_one_frame_test");
-  ASSERT_EQ(testing::MakeTinyEstimationData(dir, kObjId), 2);
-  const std::string root = dir + "/dataset";
+  fs::create_directories(dir);
+  const std::string root = data + "/dataset";
+  ASSERT_EQ(testing::CountTestInstances(root, kObjId), 2);
   const std::string log = dir + "/log.txt";
   ASSERT_EQ(
-      testing::RunProgram(kExample, root + " " + dir + "/forest.bin", log), 0)
+      testing::RunProgram(kExample, root + " " + data + "/forest.bin", log), 0)
       << ReadText(log);
   const std::string printed = ReadText(log);
   EXPECT_NE(printed.find("scene 0 image 0, object 5\n"), std::string::npos)

@@ -1,6 +1,6 @@
 // The forest on a tiny synthetic BOP dataset of real LM-O models, generated
-// at test time: trained on cluttered tables, evaluated on other, held-out
-// tables.
+// once per ctest run (set-up test TestData.forest_bop): trained on cluttered
+// tables, evaluated on other, held-out tables.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,11 +10,13 @@
 #include <set>
 #include <tuple>
 
+#include "../shared_test_data.h"
+#include "posesynth/core/rng.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_evaluation.h"
 #include "posesynth/forest/forest_training_data.h"
+#include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/image_io.h"
-#include "posesynth/synth/dataset_generator.h"
 
 namespace posesynth {
 namespace {
@@ -25,33 +27,10 @@ const std::vector<int> kObjIds = {6, 8};
 class ForestBopTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    // One directory per process: ctest runs the suite's tests in parallel
-    // processes, each with its own set-up.
-    *root_ = std::string(POSESYNTH_BINARY_DIR) + "/forest_bop_test_dataset_" +
-             std::to_string(getpid());
-    std::filesystem::remove_all(*root_);
-    GeneratorConfig config;
-    config.models_root = POSESYNTH_SOURCE_DIR "/data/lmo";
-    config.obj_ids = kObjIds;
-    config.distractor_roots = {POSESYNTH_SOURCE_DIR "/data/lm_extra"};
-    config.num_primitives = 4;
-    config.num_background_textures = 3;
-    config.max_render_triangles = 3000;
-    config.camera = KinectCamera(160, 120);
-    config.num_threads = 2;
-    config.test.distractors_per_scene = 3;
-    config.test.min_camera_distance_mm = 500.0;
-    config.test.max_camera_distance_mm = 800.0;
-    config.test.occlusion_level = 0.3;
-    // Training tables and test tables from the same generator, other seeds
-    // (as scripts/demo.sh trains its forest).
-    config.num_scenes = 40;
-    config.images_per_scene = 4;
-    GenerateTestSplit(config, *root_, Rng(1), "train");
-    config.num_scenes = 3;
-    config.images_per_scene = 3;
-    GenerateTestSplit(config, *root_, Rng(2), "test");
-
+    // The dataset is shared and only read (set-up test TestData.forest_bop,
+    // tests/data_programs/make_test_data.cc): training tables and held-out
+    // test tables of LM-O 6 and 8 at 160x120.
+    *root_ = testing::SharedTestData("forest_bop") + "/dataset";
     *training_set_ =
         BuildTrainingSet(BopDataset(*root_), TrainingOptions(), Rng(3));
     ForestParameters parameters;
@@ -63,7 +42,6 @@ class ForestBopTest : public ::testing::Test {
     parameters.max_offset_pxm = 5.0;
     *forest_ = Forest::Train(*training_set_, parameters, 4, 2, false);
   }
-  static void TearDownTestSuite() { std::filesystem::remove_all(*root_); }
 
   static TrainingDataOptions TrainingOptions() {
     TrainingDataOptions options;

@@ -1,8 +1,8 @@
 // End-to-end: the posesynth_train_forest program on a tiny BOP dataset of one
-// real LM-O model, generated at test time. It trains, saves a forest that
-// loads, writes its statistics, and --forest_visualize writes the images of
-// Krull et al. 2015, Fig. 2b beside the ground-truth coordinates; bad input
-// ends with exit code 1 and a message naming the file. Training does not
+// real LM-O model (set-up test TestData.train_forest_app). It trains, saves a
+// forest that loads, writes its statistics, and --forest_visualize writes the
+// images of Krull et al. 2015, Fig. 2b beside the ground-truth coordinates; bad
+// input ends with exit code 1 and a message naming the file. Training does not
 // resume, and says so: a run killed while training leaves no forest, and
 // the run after it trains the uninterrupted run's forest from the start.
 
@@ -20,11 +20,11 @@
 #include <thread>
 
 #include "../app_testing.h"
+#include "../shared_test_data.h"
 #include "posesynth/core/rng.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/image_io.h"
-#include "posesynth/synth/dataset_generator.h"
 
 namespace posesynth {
 namespace {
@@ -43,29 +43,17 @@ int RunApp(const std::string& arguments, const std::string& log) {
 class TrainForestAppTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    // The dataset is shared and only read (set-up test
+    // TestData.train_forest_app, tests/data_programs/make_test_data.cc);
+    // outputs go to dir_.
+    *data_ = testing::SharedTestData("train_forest_app");
     *dir_ = testing::ProcessTestDir("train_forest_app_test");
-    GeneratorConfig config =
-        testing::TinyTablesConfig(POSESYNTH_SOURCE_DIR "/data/lmo", {kObjId});
-    config.num_scenes = 4;
-    config.images_per_scene = 2;
-    GenerateTestSplit(config, *dir_ + "/dataset", Rng(1), "train");
-    config.num_scenes = 1;
-    config.images_per_scene = 1;
-    GenerateTestSplit(config, *dir_ + "/dataset", Rng(2), "test");
-    // An occluder that is not annotated, as the distractors are: the left
-    // half of the driller's visible pixels leave its mask_visib, while a
-    // rendering of the annotated objects still draws them.
-    const std::string mask_path =
-        BopDataset(*dir_ + "/dataset").MaskVisibPath("test", 0, 0, 0);
-    cv::Mat mask = ReadMaskImage(mask_path);
-    const cv::Rect box = cv::boundingRect(mask);
-    mask(cv::Rect(box.x, box.y, box.width / 2, box.height)).setTo(0);
-    WriteMaskImage(mask_path, mask);
+    fs::create_directories(*dir_);
   }
   static void TearDownTestSuite() { fs::remove_all(*dir_); }
 
   static std::string Flags() {
-    return "--forest_dataset=" + *dir_ +
+    return "--forest_dataset=" + *data_ +
            "/dataset --forest_num_trees=2 --forest_max_depth=8"
            " --forest_min_samples_per_node=10 --forest_features_per_node=20"
            " --forest_max_offset_pxm=5 --forest_object_pixels_per_image=200"
@@ -73,6 +61,7 @@ class TrainForestAppTest : public ::testing::Test {
            " --forest_max_render_triangles=3000 --forest_num_threads=2";
   }
 
+  static inline std::string* data_ = new std::string();
   static inline std::string* dir_ = new std::string();
 };
 
@@ -111,7 +100,7 @@ TEST_F(TrainForestAppTest, TrainsSavesAndVisualisesBesideTheTruth) {
   // The truth is drawn on the visible pixels of the driller, mask_visib,
   // and nowhere else (a pixel whose coordinate is the box corner (0, 0, 0)
   // would be black, hence not ==).
-  const BopDataset dataset(*dir_ + "/dataset");
+  const BopDataset dataset(*data_ + "/dataset");
   const cv::Mat visible =
       cv::imread(dataset.MaskVisibPath("test", 0, 0, 0), cv::IMREAD_GRAYSCALE);
   ASSERT_EQ(dataset.LoadFrame("test", 0, 0).gt[0].obj_id, kObjId);
@@ -193,7 +182,7 @@ TEST_F(TrainForestAppTest, MaskOfAnotherSizeIsNamedAndExitsWithOne) {
     SCOPED_TRACE(split);
     const std::string root = *dir_ + "/bad_mask_" + split;
     fs::remove_all(root);
-    fs::copy(*dir_ + "/dataset", root, fs::copy_options::recursive);
+    fs::copy(*data_ + "/dataset", root, fs::copy_options::recursive);
     const std::string mask = BopDataset(root).MaskVisibPath(split, 0, 0, 0);
     WriteMaskImage(mask, cv::Mat(60, 80, CV_8UC1, cv::Scalar(255)));
     const std::string forest = root + "/forest.bin";

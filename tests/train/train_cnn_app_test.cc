@@ -20,12 +20,9 @@
 #include <vector>
 
 #include "../app_testing.h"
+#include "../shared_test_data.h"
 #include "posesynth/cnn/weights_file.h"
 #include "posesynth/core/rng.h"
-#include "posesynth/forest/forest.h"
-#include "posesynth/forest/forest_training_data.h"
-#include "posesynth/io/bop_dataset.h"
-#include "posesynth/synth/dataset_generator.h"
 #include "posesynth/train/training_checkpoint.h"
 
 namespace posesynth {
@@ -94,42 +91,22 @@ void ExpectEveryFileWhole(const std::string& dir, const std::string& when) {
 class TrainCnnAppTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    // The dataset and forest are shared and only read (set-up test
+    // TestData.train_cnn_app, tests/data_programs/make_test_data.cc); outputs
+    // go to dir_.
+    *data_ = testing::SharedTestData("train_cnn_app");
     *dir_ = testing::ProcessTestDir("train_cnn_app_test");
-    const std::string root = *dir_ + "/dataset";
-    GeneratorConfig config = testing::TinyTablesConfig(
-        POSESYNTH_SOURCE_DIR "/data/lm_extra", {4, 15});
-    config.distractor_roots = {POSESYNTH_SOURCE_DIR "/data/lmo"};
-    config.test.distractors_per_scene = 2;
-    config.num_scenes = 6;
-    config.images_per_scene = 4;
-    GenerateTestSplit(config, root, Rng(1), "test");
-
-    TrainingDataOptions options;
-    options.split = "test";
-    options.obj_ids = {4, 15};
-    options.object_pixels_per_image = 300;
-    options.background_pixels_per_image = 300;
-    options.max_render_triangles = 3000;
-    options.num_threads = 2;
-    options.show_progress = false;
-    ForestParameters parameters;
-    parameters.max_depth = 16;
-    parameters.min_samples_per_node = 10;
-    parameters.features_per_node = 100;
-    parameters.max_offset_pxm = 5.0;
-    Forest::Train(BuildTrainingSet(BopDataset(root), options, Rng(2)),
-                  parameters, 3, 2, false)
-        .Save(*dir_ + "/forest.bin");
+    fs::create_directories(*dir_);
   }
   static void TearDownTestSuite() { fs::remove_all(*dir_); }
 
   // configs/small.flags' CNN (40 px input), cut to seconds per step.
   static std::string Flags(int steps, const std::string& output_dir) {
-    const std::string dataset = *dir_ + "/dataset";
+    const std::string dataset = *data_ + "/dataset";
     return "--flagfile=" POSESYNTH_SOURCE_DIR
            "/configs/small.flags --cnn_train_dataset=" +
            dataset + " --cnn_train_split=test --cnn_val_dataset=" + dataset +
-           " --cnn_val_split=test --cnn_forest=" + *dir_ +
+           " --cnn_val_split=test --cnn_forest=" + *data_ +
            "/forest.bin --cnn_train_max_images=3 --cnn_val_max_images=2"
            " --cnn_validation_interval=2 --cnn_metropolis_steps=20"
            " --cnn_burn_in=5 --num_hypotheses=20 --cnn_threads=1"
@@ -137,6 +114,7 @@ class TrainCnnAppTest : public ::testing::Test {
            std::to_string(steps) + " --cnn_output_dir=" + output_dir;
   }
 
+  static inline std::string* data_ = new std::string();
   static inline std::string* dir_ = new std::string();
 };
 
