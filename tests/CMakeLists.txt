@@ -55,7 +55,11 @@ foreach(dir ${test_dirs})
   set(target posesynth_${module}_tests)
   add_executable(${target} ${sources})
   target_compile_options(${target} PRIVATE ${POSESYNTH_WARNINGS})
-  target_link_libraries(${target} PRIVATE posesynth GTest::gtest_main)
+  # A module's tests link that module only (it brings the modules below);
+  # what needs a module above lives in that module's tests, and data that
+  # need one come from posesynth_make_test_data.
+  target_link_libraries(${target} PRIVATE posesynth_${module}
+                        GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
       POSESYNTH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       POSESYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
