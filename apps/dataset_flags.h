@@ -6,6 +6,11 @@
 
 #include <gflags/gflags.h>
 
+#include <map>
+#include <string>
+
+#include "posesynth/estimate/dataset_runner.h"
+
 DEFINE_string(dataset, "", "BOP dataset root (required)");
 DEFINE_string(split, "test", "split of the dataset");
 DEFINE_string(objects, "",
@@ -15,3 +20,22 @@ DEFINE_int32(threads, 1, "frames estimated in parallel (one energy each)");
 DEFINE_uint64(seed, 1,
               "random seed of the hypotheses and refinement (per frame or "
               "instance a fork of Rng(seed), whatever the thread)");
+
+namespace posesynth {
+
+// The runner's inputs on --split with --threads threads; the dataset, forest
+// and models stay the caller's.
+inline DatasetRunInputs RunInputsFromFlags(
+    const BopDataset& dataset, const Forest& forest,
+    const std::map<int, ObjectModel>& models, const std::string& progress) {
+  DatasetRunInputs inputs;
+  inputs.dataset = &dataset;
+  inputs.split = FLAGS_split;
+  inputs.forest = &forest;
+  inputs.models = &models;
+  inputs.num_threads = FLAGS_threads;
+  inputs.progress_label = progress;
+  return inputs;
+}
+
+}  // namespace posesynth

@@ -90,13 +90,8 @@ int Run() {
 
   // records[frame][instance in the frame][scheme]
   std::vector<std::vector<std::vector<AblationRecord>>> records(frames.size());
-  DatasetRunInputs inputs;
-  inputs.dataset = &dataset;
-  inputs.split = FLAGS_split;
-  inputs.forest = &forest;
-  inputs.models = &models;
-  inputs.num_threads = FLAGS_threads;
-  inputs.progress_label = "ablating refinement schemes";
+  const DatasetRunInputs inputs = RunInputsFromFlags(
+      dataset, forest, models, "ablating refinement schemes");
   // Each thread's own energies, estimator and schemes.
   struct ThreadState {
     std::unique_ptr<Energy> energy, search_energy;

@@ -162,13 +162,8 @@ int Run() {
             << "configuration:\n"
             << gflags::CommandlineFlagsIntoString();
 
-  DatasetRunInputs inputs;
-  inputs.dataset = &dataset;
-  inputs.split = FLAGS_split;
-  inputs.forest = &forest;
-  inputs.models = &models;
-  inputs.num_threads = FLAGS_threads;
-  inputs.progress_label = "estimating";
+  const DatasetRunInputs inputs =
+      RunInputsFromFlags(dataset, forest, models, "estimating");
   // Each thread's own energies, estimator and overlay renderer.
   const DatasetEstimates run =
       EstimateDataset(inputs, frames, FLAGS_seed, [&]() -> EstimatorThread {

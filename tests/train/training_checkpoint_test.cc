@@ -58,6 +58,20 @@ void Put(std::ostream& out, const T& value) {
   out.write(reinterpret_cast<const char*>(&value), sizeof(T));
 }
 
+// What ExampleState's checkpoint holds before its log rows, as `version`
+// writes it: magic, version, step 2, best accuracy 37.5 at step 2, the rng
+// state "1 2 3 4", 2 rows.
+void PutHeaderOfExampleState(std::ostream& out, uint32_t version) {
+  out.write("PSTRAINC", 8);
+  Put(out, version);
+  Put(out, int32_t{2});
+  Put(out, 37.5);
+  Put(out, int32_t{2});
+  Put(out, uint32_t{7});
+  out.write("1 2 3 4", 7);
+  Put(out, uint32_t{2});
+}
+
 std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
 }
@@ -97,14 +111,7 @@ TEST(TrainingCheckpointTest, ReadsVersionOneRowsWithoutDiagnostics) {
   const std::string path = TempPath("v1.ckpt");
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write("PSTRAINC", 8);
-    Put(out, uint32_t{1});
-    Put(out, int32_t{2});
-    Put(out, 37.5);
-    Put(out, int32_t{2});
-    Put(out, uint32_t{7});
-    out.write("1 2 3 4", 7);
-    Put(out, uint32_t{2});
+    PutHeaderOfExampleState(out, 1);
     for (const TrainingLogRow& row : state.log) {
       Put(out, int32_t{row.step});
       for (double v : {row.energy_ground_truth, row.mean_sample_energy,
@@ -135,14 +142,7 @@ TEST(TrainingCheckpointTest, ReadsVersionTwoRowsWithoutSearchShare) {
   const std::string path = TempPath("v2.ckpt");
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write("PSTRAINC", 8);
-    Put(out, uint32_t{2});
-    Put(out, int32_t{2});
-    Put(out, 37.5);
-    Put(out, int32_t{2});
-    Put(out, uint32_t{7});
-    out.write("1 2 3 4", 7);
-    Put(out, uint32_t{2});
+    PutHeaderOfExampleState(out, 2);
     for (const TrainingLogRow& row : state.log) {
       Put(out, int32_t{row.step});
       for (double v :
