@@ -16,14 +16,11 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <random>
-#include <set>
 
 #include "app_flags.h"
 #include "estimate_flags.h"
@@ -36,13 +33,14 @@
 #include "posesynth/estimate/dataset_estimation.h"
 #include "posesynth/estimate/dataset_runner.h"
 #include "posesynth/estimate/pose_estimator.h"
-#include "posesynth/eval/evaluation.h"
-#include "posesynth/eval/evaluation_summary.h"
-#include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/train/inference_chain_start.h"
 #include "posesynth/train/maximum_likelihood_trainer.h"
+#include "posesynth/train/training_instance.h"
 #include "posesynth/train/training_log.h"
+#include "posesynth/train/training_object.h"
+#include "posesynth/train/validation_set.h"
 
 DEFINE_string(cnn_train_dataset, "", "BOP root of the training images");
 DEFINE_string(cnn_train_split, "train", "split of the training images");
@@ -112,131 +110,6 @@ DEFINE_uint64(cnn_seed, 1, "seed of initial weights and training");
 namespace posesynth {
 namespace {
 
-// A training object: its model, the eval mesh that judges a pose of it
-// (which of the search's poses are correct), its id.
-struct KnownObject {
-  int obj_id = 0;
-  ObjectModel model;
-  std::unique_ptr<PoseErrors> errors;
-};
-
-std::map<int, KnownObject> LoadObjects(const BopDataset& dataset,
-                                       const std::vector<int>& obj_ids,
-                                       const std::string& flag_name) {
-  if (obj_ids.empty()) throw Error("--" + flag_name + " names no object");
-  std::map<int, KnownObject> objects;
-  for (int obj_id : obj_ids) {
-    KnownObject& object = objects[obj_id];
-    object.obj_id = obj_id;
-    object.model = dataset.LoadModel(obj_id);
-    object.errors = std::make_unique<PoseErrors>(dataset.LoadEvalModel(obj_id));
-  }
-  return objects;
-}
-
-// A frame and its forest prediction, shared by the instances in it.
-struct StoredFrame {
-  Frame frame;
-  ForestPrediction prediction;
-};
-
-// One labelled instance (x_i, H_i): the first instance of an object in a
-// frame.
-struct StoredInstance {
-  std::shared_ptr<const StoredFrame> frame;
-  const KnownObject* object = nullptr;
-  Pose truth;
-  Observation observation;
-};
-
-// Whether the frame shows an annotated instance of obj_id, one of `objects`.
-bool FrameShows(const Frame& frame, const std::map<int, KnownObject>& objects,
-                int obj_id) {
-  if (objects.count(obj_id) == 0) return false;
-  for (const GroundTruthInstance& gt : frame.gt) {
-    if (gt.obj_id == obj_id) return true;
-  }
-  return false;
-}
-
-// Refuses, before memory runs out, a set whose stored forest predictions
-// (one frame's, prediction_bytes, times the frames) would take more than
-// three quarters of the machine's memory, naming the flag that caps it.
-void CheckPredictionsFit(const std::string& split, size_t num_frames,
-                         size_t prediction_bytes,
-                         const std::string& max_images_flag) {
-  const double physical_bytes = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
-                                static_cast<double>(sysconf(_SC_PAGESIZE));
-  const double needed_bytes =
-      static_cast<double>(prediction_bytes) * num_frames;
-  if (physical_bytes > 0.0 && needed_bytes > 0.75 * physical_bytes) {
-    char message[320];
-    std::snprintf(message, sizeof(message),
-                  "%s: the forest predictions of %zu images would hold %.1f "
-                  "GB (%.0f MB each), more than 3/4 of this machine's %.1f "
-                  "GB: use fewer images (--%s)",
-                  split.c_str(), num_frames, needed_bytes / 1e9,
-                  prediction_bytes / 1e6, physical_bytes / 1e9,
-                  max_images_flag.c_str());
-    throw Error(message);
-  }
-}
-
-// The instances of the objects in the first max_images images of the split
-// (0: every image), with their forest predictions.
-std::vector<StoredInstance> LoadInstances(
-    const BopDataset& dataset, const std::string& split, int max_images,
-    const std::map<int, KnownObject>& objects, const Forest& forest,
-    const std::string& label, const std::string& max_images_flag) {
-  const std::vector<FrameToRun> ids = ListFrames(dataset, split, max_images);
-  std::vector<StoredInstance> instances;
-  ProgressBar progress(static_cast<int64_t>(ids.size()), label, "img");
-  for (const FrameToRun& id : ids) {
-    const int scene = id.scene_id, image = id.im_id;
-    progress.Advance();
-    auto stored = std::make_shared<StoredFrame>();
-    stored->frame = dataset.LoadFrame(split, scene, image);
-    bool predicted = false;
-    std::set<int> seen;
-    for (const GroundTruthInstance& gt : stored->frame.gt) {
-      const auto object = objects.find(gt.obj_id);
-      if (object == objects.end() || !seen.insert(gt.obj_id).second) continue;
-      if (!predicted) {
-        stored->prediction =
-            forest.Predict(stored->frame.rgb, stored->frame.depth_mm);
-        // Only the set's objects in this frame are kept (before any
-        // observation points into the list).
-        std::vector<ObjectPrediction>& predicted_objects =
-            stored->prediction.objects;
-        predicted_objects.erase(
-            std::remove_if(predicted_objects.begin(), predicted_objects.end(),
-                           [&](const ObjectPrediction& p) {
-                             return !FrameShows(stored->frame, objects,
-                                                p.obj_id);
-                           }),
-            predicted_objects.end());
-        if (instances.empty()) {
-          CheckPredictionsFit(dataset.root() + "/" + split, ids.size(),
-                              stored->prediction.ImageBytes(), max_images_flag);
-        }
-        predicted = true;
-      }
-      StoredInstance& instance = instances.emplace_back();
-      instance.frame = stored;
-      instance.object = &object->second;
-      instance.truth = gt.pose;
-      instance.observation = {&stored->frame.camera, &stored->frame.depth_mm,
-                              &stored->prediction.ForObject(gt.obj_id),
-                              &object->second.model};
-    }
-  }
-  if (instances.empty()) {
-    throw Error(dataset.root() + "/" + split +
-                ": no image shows any of the objects");
-  }
-  return instances;
-}
-
 int Run() {
   if (FLAGS_cnn_train_dataset.empty() || FLAGS_cnn_val_dataset.empty() ||
       FLAGS_cnn_forest.empty() || FLAGS_cnn_output_dir.empty()) {
@@ -254,7 +127,7 @@ int Run() {
   const Forest forest = LoadForestWithFlags(FLAGS_cnn_forest);
   const BopDataset train_dataset(FLAGS_cnn_train_dataset);
   const BopDataset val_dataset(FLAGS_cnn_val_dataset);
-  const std::map<int, KnownObject> train_objects = LoadObjects(
+  const std::map<int, TrainingObject> train_objects = LoadTrainingObjects(
       train_dataset, ParseIdList("cnn_train_obj_ids", FLAGS_cnn_train_obj_ids),
       "cnn_train_obj_ids");
   const std::vector<int> val_obj_ids =
@@ -263,39 +136,17 @@ int Run() {
   for (int obj_id : val_obj_ids) {
     val_models[obj_id] = val_dataset.LoadModel(obj_id);
   }
-  const std::vector<StoredInstance> train_images = LoadInstances(
+  const std::vector<TrainingInstance> train_images = LoadTrainingInstances(
       train_dataset, FLAGS_cnn_train_split, FLAGS_cnn_train_max_images,
       train_objects, forest, "training images", "cnn_train_max_images");
-  // Sec. 4.2: validation on "100 randomly selected frames", drawn once; the
-  // instances of the validation objects in them.
-  std::vector<FrameToRun> val_frames =
-      ListFrames(val_dataset, FLAGS_cnn_val_split);
+  // Sec. 4.2: validation on "100 randomly selected frames", drawn once.
   Rng validation_draw = Rng(FLAGS_cnn_seed).Fork(2);
-  std::shuffle(val_frames.begin(), val_frames.end(), validation_draw.engine());
-  if (FLAGS_cnn_val_max_images > 0 &&
-      static_cast<int>(val_frames.size()) > FLAGS_cnn_val_max_images) {
-    val_frames.resize(FLAGS_cnn_val_max_images);
-  }
-  std::sort(val_frames.begin(), val_frames.end(),
-            [](const FrameToRun& a, const FrameToRun& b) {
-              return a.index < b.index;
-            });
-  val_frames = SelectInstances(val_dataset, FLAGS_cnn_val_split, val_frames,
-                               val_obj_ids);
-  EvaluationOptions val_evaluation;
-  val_evaluation.split = FLAGS_cnn_val_split;
-  val_evaluation.obj_ids = val_obj_ids;
-  size_t val_instances = 0;
-  for (const FrameToRun& frame : val_frames) {
-    val_evaluation.images.insert({frame.scene_id, frame.im_id});
-    val_instances += frame.gt_indices ? frame.gt_indices->size() : 0;
-  }
-  if (val_instances == 0) {
-    throw Error(val_dataset.root() + "/" + FLAGS_cnn_val_split +
-                ": no drawn image shows any of the validation objects");
-  }
-  LOG(INFO) << train_images.size() << " training instances, " << val_instances
-            << " validation instances in " << val_frames.size() << " images";
+  const ValidationSet val_set =
+      DrawValidationSet(val_dataset, FLAGS_cnn_val_split, val_obj_ids,
+                        FLAGS_cnn_val_max_images, validation_draw);
+  LOG(INFO) << train_images.size() << " training instances, "
+            << val_set.num_instances << " validation instances in "
+            << val_set.frames.size() << " images";
 
   CnnArchitecture architecture;
   architecture.input_size_px = FLAGS_cnn_input_px;
@@ -328,49 +179,14 @@ int Run() {
   PoseEstimator estimator(EstimatorConfigFromFlags(), energy,
                           search_energy.get());
 
-  std::vector<TrainingExample> examples;
-  for (const StoredInstance& image : train_images) {
-    TrainingExample& example = examples.emplace_back();
-    example.ground_truth = image.truth;
-    example.make_input = [&energy, &image](const std::vector<Pose>& poses) {
-      return energy.MakeInput(image.observation, poses);
-    };
-    if (FLAGS_cnn_brachmann_weight > 0.0) {
-      example.fixed_energy = [&energy, &image](const std::vector<Pose>& poses) {
-        return energy.BrachmannTerm(image.observation, poses);
-      };
-    }
-  }
-  int failed_inferences = 0;
-  // Sec. 3.4: the chain starts at the inference result with the current
-  // weights; an image without any hypothesis starts at its ground truth.
-  // With --cnn_search_negatives (and --cnn_search_positives) the search's
-  // wrong (and correct) poses come along: the estimate, then the hypotheses
-  // lowest energy first, as the criterion calls them.
-  auto initializer = [&](int example, Rng& rng) {
-    const StoredInstance& image = train_images[example];
-    MaximumLikelihoodTrainer::ChainStart start{image.truth, {}, {}};
-    const std::vector<ScoredPose> hypotheses =
-        estimator.ScoredHypotheses(image.observation, rng);
-    if (hypotheses.empty()) {
-      ++failed_inferences;
-      return start;
-    }
-    start.pose = estimator.Refine(image.observation, hypotheses, rng).pose;
-    const size_t wrong_wanted = static_cast<size_t>(FLAGS_cnn_search_negatives);
-    const size_t right_wanted = static_cast<size_t>(FLAGS_cnn_search_positives);
-    auto add = [&](const Pose& pose) {
-      const bool correct = image.object->errors->IsCorrect(pose, image.truth);
-      std::vector<Pose>& list =
-          correct ? start.right_candidates : start.wrong_candidates;
-      if (list.size() < (correct ? right_wanted : wrong_wanted)) {
-        list.push_back(pose);
-      }
-    };
-    add(start.pose);
-    for (const ScoredPose& hypothesis : hypotheses) add(hypothesis.pose);
-    return start;
-  };
+  const std::vector<TrainingExample> examples = MakeTrainingExamples(
+      train_images, energy, FLAGS_cnn_brachmann_weight > 0.0);
+  // Sec. 3.4: the chains start at the inference result with the current
+  // weights, with the search's poses for --cnn_search_negatives and
+  // --cnn_search_positives.
+  InferenceChainStarts chain_starts(
+      estimator, train_images, static_cast<size_t>(FLAGS_cnn_search_negatives),
+      static_cast<size_t>(FLAGS_cnn_search_positives));
   // The validation runs the library's dataset runner with the current
   // weights (the forest predicts each frame again: nothing is kept between
   // validations) and is judged by eval, as posesynth_estimate's.
@@ -381,19 +197,13 @@ int Run() {
   val_inputs.models = &val_models;
   val_inputs.progress_label = "validating";
   auto validator = [&]() {
-    const DatasetEstimates estimates = EstimateDataset(
-        val_inputs, val_frames, Rng(FLAGS_cnn_seed).Fork(1).seed(), [&]() {
+    return ValidateOnSet(
+        val_inputs, val_set, Rng(FLAGS_cnn_seed).Fork(1).seed(), [&]() {
           EstimatorThread thread;
           thread.estimator = std::make_unique<PoseEstimator>(
               EstimatorConfigFromFlags(), energy, search_energy.get());
           return thread;
         });
-    const AccuracyCount all =
-        Summarize(EvaluatePoseEstimates(val_dataset, estimates.Results(),
-                                        val_evaluation))
-            .all_instances;
-    return Validation{100.0 * all.num_correct / all.num_instances,
-                      all.num_instances};
   };
 
   TrainerConfig config;
@@ -415,8 +225,8 @@ int Run() {
   config.num_steps = FLAGS_cnn_steps;
   config.validation_interval = FLAGS_cnn_validation_interval;
   config.checkpoint_path = out + "checkpoint.pstrain";
-  MaximumLikelihoodTrainer trainer(config, *network, examples, initializer,
-                                   validator);
+  MaximumLikelihoodTrainer trainer(config, *network, examples,
+                                   chain_starts.Initializer(), validator);
 
   // The trainer resumes from its checkpoint when there is one: say so, and
   // count the steps left.
@@ -475,7 +285,7 @@ int Run() {
       "steps", state.step, "best validation accuracy", best,
       "mean acceptance rate", acceptance, "seconds per step",
       state.log.empty() ? 0.0 : seconds / state.log.size(),
-      "chains started at truth", failed_inferences, "weights",
+      "chains started at truth", chain_starts.num_started_at_truth(), "weights",
       (out + "cnn_weights.pscnn").c_str(),
       validated ? "" : " (the final weights)");
   return 0;

@@ -13,7 +13,9 @@
 //                     1 table x 1 image whose mask_visib loses the left half
 //                     of the object, as an occluder that is not annotated)
 //   forest_bop        dataset/ (train: 40 tables x 4 images of LM-O 6 and 8
-//                     with lm_extra distractors; test: 3 tables x 3 images)
+//                     with lm_extra distractors; test: 3 tables x 3 images),
+//                     forest.bin (4 trees trained on the train split as
+//                     tests/forest/forest_bop_testing.h says)
 //   train_cnn_app     dataset/ (test split: 6 tables x 4 images of lm_extra 4
 //                     and 15), forest.bin (3 trees trained on it)
 //
@@ -27,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "../forest/forest_bop_testing.h"
 #include "posesynth/core/rng.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_training_data.h"
@@ -123,8 +126,7 @@ void MakeForestBop(const std::string& dir) {
   const std::string root = dir + "/dataset";
   GeneratorConfig config;
   config.models_root = kLmo;
-  // LM-O cat and driller: neither symmetric, so a coordinate has one answer.
-  config.obj_ids = {6, 8};
+  config.obj_ids = testing::kForestBopObjIds;
   config.distractor_roots = {kLmExtra};
   config.num_primitives = 4;
   config.num_background_textures = 3;
@@ -143,6 +145,14 @@ void MakeForestBop(const std::string& dir) {
   config.num_scenes = 3;
   config.images_per_scene = 3;
   GenerateTestSplit(config, root, Rng(2), "test");
+
+  const TrainingSet training_set =
+      BuildTrainingSet(BopDataset(root), testing::ForestBopTrainingOptions(),
+                       Rng(testing::kForestBopTrainingSetSeed));
+  Forest::Train(training_set, testing::ForestBopParameters(),
+                testing::kForestBopForestSeed, testing::kForestBopThreads,
+                false)
+      .Save(dir + "/forest.bin");
 }
 
 void MakeTrainCnnApp(const std::string& dir) {

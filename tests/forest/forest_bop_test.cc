@@ -1,6 +1,6 @@
 // The forest on a tiny synthetic BOP dataset of real LM-O models, generated
-// once per ctest run (set-up test TestData.forest_bop): trained on cluttered
-// tables, evaluated on other, held-out tables.
+// and trained once per ctest run (set-up test TestData.forest_bop): trained
+// on cluttered tables, evaluated on other, held-out tables.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "../shared_test_data.h"
+#include "forest_bop_testing.h"
 #include "posesynth/core/rng.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_evaluation.h"
@@ -21,46 +22,33 @@
 namespace posesynth {
 namespace {
 
-// LM-O cat and driller: neither symmetric, so a coordinate has one answer.
-const std::vector<int> kObjIds = {6, 8};
-
 class ForestBopTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    // The dataset is shared and only read (set-up test TestData.forest_bop,
-    // tests/data_programs/make_test_data.cc): training tables and held-out
-    // test tables of LM-O 6 and 8 at 160x120.
-    *root_ = testing::SharedTestData("forest_bop") + "/dataset";
-    *training_set_ =
-        BuildTrainingSet(BopDataset(*root_), TrainingOptions(), Rng(3));
-    ForestParameters parameters;
-    parameters.max_depth = 20;
-    parameters.min_samples_per_node = 10;
-    parameters.features_per_node = 100;
-    // 5 px*m at the 160x120 image's focal length of 143 px span the ~35 mm
-    // of the paper's 20 px*m at 572 px.
-    parameters.max_offset_pxm = 5.0;
-    *forest_ = Forest::Train(*training_set_, parameters, 4, 2, false);
+    // The dataset and the forest are shared and only read (set-up test
+    // TestData.forest_bop, tests/data_programs/make_test_data.cc): training
+    // tables and held-out test tables of LM-O 6 and 8 at 160x120, and the
+    // forest trained on the training tables (forest_bop_testing.h).
+    const std::string data = testing::SharedTestData("forest_bop");
+    *root_ = data + "/dataset";
+    *forest_ = Forest::Load(data + "/forest.bin");
   }
 
-  static TrainingDataOptions TrainingOptions() {
-    TrainingDataOptions options;
-    options.obj_ids = kObjIds;
-    options.object_pixels_per_image = 300;
-    options.background_pixels_per_image = 600;
-    options.max_render_triangles = 3000;
-    options.num_threads = 2;
-    options.show_progress = false;
-    return options;
+  // The forest's training set, drawn again as the forest's was, once per
+  // test process and only by the tests that read it.
+  static const TrainingSet& Training() {
+    static const TrainingSet* training_set = new TrainingSet(BuildTrainingSet(
+        BopDataset(*root_), testing::ForestBopTrainingOptions(),
+        Rng(testing::kForestBopTrainingSetSeed)));
+    return *training_set;
   }
 
   static inline std::string* root_ = new std::string();
-  static inline TrainingSet* training_set_ = new TrainingSet();
   static inline Forest* forest_ = new Forest();
 };
 
 TEST_F(ForestBopTest, TrainingPixelsAreLabelledObjectsAndBackground) {
-  const std::vector<int64_t> counts = training_set_->ClassCounts();
+  const std::vector<int64_t> counts = Training().ClassCounts();
   ASSERT_EQ(counts.size(), 3u);
   for (int64_t count : counts) EXPECT_GT(count, 1000);
   // Each image's background samples stand for all of its background
@@ -68,16 +56,16 @@ TEST_F(ForestBopTest, TrainingPixelsAreLabelledObjectsAndBackground) {
   const BopDataset dataset(*root_);
   const std::vector<std::pair<int, int>> frames =
       SplitImages(dataset, "train", 0);
-  ASSERT_EQ(frames.size(), training_set_->images.size());
+  ASSERT_EQ(frames.size(), Training().images.size());
   std::vector<double> background_weight(frames.size(), 0.0);
-  for (const TrainingPixel& pixel : training_set_->pixels) {
+  for (const TrainingPixel& pixel : Training().pixels) {
     EXPECT_GE(pixel.weight, 1.0f);
     if (pixel.object < 0) background_weight[pixel.image] += pixel.weight;
   }
   for (size_t f = 0; f < frames.size(); f += 7) {
     const auto [scene_id, im_id] = frames[f];
     const Frame frame = dataset.LoadFrame("train", scene_id, im_id);
-    const FeatureImage& image = training_set_->images[f];
+    const FeatureImage& image = Training().images[f];
     cv::Mat visible = cv::Mat::zeros(frame.rgb.size(), CV_8UC1);
     for (size_t i = 0; i < frame.gt.size(); ++i) {
       visible |= ReadMaskImage(
@@ -95,9 +83,9 @@ TEST_F(ForestBopTest, TrainingPixelsAreLabelledObjectsAndBackground) {
         << "image " << f;
   }
   // Object coordinates lie on the model, inside its models_info box.
-  for (const TrainingPixel& pixel : training_set_->pixels) {
+  for (const TrainingPixel& pixel : Training().pixels) {
     if (pixel.object < 0) continue;
-    const ForestObject& object = training_set_->objects[pixel.object];
+    const ForestObject& object = Training().objects[pixel.object];
     for (int a = 0; a < 3; ++a) {
       ASSERT_GE(pixel.coordinates_mm[a], object.box_min_mm[a] - 2.0f);
       ASSERT_LE(pixel.coordinates_mm[a],
@@ -109,16 +97,16 @@ TEST_F(ForestBopTest, TrainingPixelsAreLabelledObjectsAndBackground) {
 TEST_F(ForestBopTest, LeafPixelsExtendTheStructuresDraw) {
   // More pixels for the leaves: every visible object pixel (no instance at
   // 160x120 has 20000) and 3000 of each image's background.
-  TrainingDataOptions options = TrainingOptions();
+  TrainingDataOptions options = testing::ForestBopTrainingOptions();
   options.leaf_object_pixels_per_image = 20000;
   options.leaf_background_pixels_per_image = 3000;
-  const TrainingSet dense =
-      BuildTrainingSet(BopDataset(*root_), options, Rng(3));
+  const TrainingSet dense = BuildTrainingSet(
+      BopDataset(*root_), options, Rng(testing::kForestBopTrainingSetSeed));
   // The structure's pixels are those drawn without leaf pixels.
-  ASSERT_EQ(dense.pixels.size(), training_set_->pixels.size());
+  ASSERT_EQ(dense.pixels.size(), Training().pixels.size());
   for (size_t i = 0; i < dense.pixels.size(); ++i) {
     const TrainingPixel& a = dense.pixels[i];
-    const TrainingPixel& b = training_set_->pixels[i];
+    const TrainingPixel& b = Training().pixels[i];
     ASSERT_TRUE(a.image == b.image && a.x == b.x && a.y == b.y &&
                 a.object == b.object)
         << "pixel " << i;
@@ -150,7 +138,7 @@ TEST_F(ForestBopTest, LeafPixelsExtendTheStructuresDraw) {
       if (p.object < 0) dense_weight[p.image] += p.weight;
     }
   }
-  for (const TrainingPixel& p : training_set_->pixels) {
+  for (const TrainingPixel& p : Training().pixels) {
     if (p.object < 0) sparse_weight[p.image] += p.weight;
   }
   for (size_t f = 0; f < dense.images.size(); ++f) {
@@ -163,7 +151,7 @@ TEST_F(ForestBopTest, SegmentsAndRegressesHeldOutScenesFarAboveTrivial) {
   const BopDataset dataset(*root_);
   const std::vector<ObjectForestAccuracy> accuracies =
       EvaluateForest(*forest_, dataset, "test", 0, 3000, 2, false);
-  ASSERT_EQ(accuracies.size(), kObjIds.size());
+  ASSERT_EQ(accuracies.size(), testing::kForestBopObjIds.size());
   for (const ObjectForestAccuracy& a : accuracies) {
     std::printf(
         "obj %d: IoU %.3f (trivial %.3f); all visible: median %.1f mm "
