@@ -7,7 +7,10 @@
 #include <gflags/gflags.h>
 
 #include <memory>
+#include <string>
 
+#include "posesynth/cnn/energy_network.h"
+#include "posesynth/core/error.h"
 #include "posesynth/energy/energy_factory.h"
 #include "posesynth/estimate/pose_estimator.h"
 
@@ -42,6 +45,10 @@ DEFINE_int32(energy_max_triangles, 10000,
              "meshes rendered inside energies are decimated to this");
 DEFINE_string(cnn_weights, "",
               "energy cnn: weights file written by posesynth_train_cnn");
+DEFINE_string(cnn_precision, "fp32",
+              "energy cnn: arithmetic of the network, fp32 or bf16 (the "
+              "convolutions C2..C4 in bfloat16; needs a CPU with AVX512-BF16; "
+              "docs/performance.md)");
 DEFINE_string(search_energy, "",
               "energy of the search (hypotheses, refinement); --energy then "
               "only chooses among the refined candidates (empty: --energy "
@@ -64,6 +71,24 @@ DEFINE_double(anneal_final_temperature, 0.005,
 
 namespace posesynth {
 
+// The network arithmetic of --cnn_precision. Throws posesynth::Error naming
+// the flag for a value other than fp32 and bf16, and for bf16 where
+// EnergyNetwork::BFloat16Supported() is false (it would be emulated,
+// several times slower).
+inline CnnPrecision CnnPrecisionFromFlags() {
+  if (FLAGS_cnn_precision == "fp32") return CnnPrecision::kFloat32;
+  if (FLAGS_cnn_precision != "bf16") {
+    throw Error("--cnn_precision must be fp32 or bf16, not '" +
+                FLAGS_cnn_precision + "'");
+  }
+  if (!EnergyNetwork::BFloat16Supported()) {
+    throw Error(
+        "--cnn_precision=bf16 needs a CPU with AVX512-BF16 and libtorch "
+        "with oneDNN, which this machine lacks: use fp32");
+  }
+  return CnnPrecision::kBFloat16;
+}
+
 inline EnergyFactoryConfig EnergyConfigFromFlags() {
   EnergyFactoryConfig config;
   BrachmannEnergyConfig& b = config.brachmann;
@@ -76,6 +101,7 @@ inline EnergyFactoryConfig EnergyConfigFromFlags() {
   b.window_px = FLAGS_brachmann_window_px;
   b.max_triangles = FLAGS_energy_max_triangles;
   config.cnn.weights_path = FLAGS_cnn_weights;
+  config.cnn.forward_precision = CnnPrecisionFromFlags();
   config.cnn.max_triangles = FLAGS_energy_max_triangles;
   // The same E_B in a residual CNN energy as on its own.
   config.cnn.brachmann = b;

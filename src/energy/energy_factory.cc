@@ -13,10 +13,10 @@ std::unique_ptr<Energy> MakeEnergy(const std::string& name,
     if (config.cnn.weights_path.empty()) {
       throw Error("energy 'cnn' needs a weights file (CnnEnergyConfig)");
     }
-    return std::make_unique<CnnEnergy>(
-        std::make_shared<EnergyNetwork>(
-            EnergyNetwork::Load(config.cnn.weights_path)),
-        config.cnn);
+    auto network = std::make_shared<EnergyNetwork>(
+        EnergyNetwork::Load(config.cnn.weights_path));
+    network->SetForwardPrecision(config.cnn.forward_precision);
+    return std::make_unique<CnnEnergy>(network, config.cnn);
   }
   std::string known;
   for (const std::string& energy : EnergyNames()) {

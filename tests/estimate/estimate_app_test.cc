@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "../app_testing.h"
+#include "posesynth/cnn/energy_network.h"
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_results.h"
@@ -194,6 +195,37 @@ TEST_F(EstimateAppTest, AnObjectIdThatIsNotAnIntegerIsNamedAndExitsWithOne) {
                         "' is not an integer id"),
               std::string::npos)
         << text;
+  }
+}
+
+// --cnn_precision takes fp32 or bf16, and bf16 only where this machine
+// runs it (EnergyNetwork::BFloat16Supported); a refused value is named and
+// no results are written.
+TEST_F(EstimateAppTest, CnnPrecisionIsCheckedAndNamed) {
+  const std::string log = *dir_ + "/precision_log.txt";
+  const std::string output = *dir_ + "/precision.csv";
+  const std::string cnn = " --energy=cnn --cnn_weights=" POSESYNTH_SOURCE_DIR
+                          "/models/cnn_demo_lmo.pscnn --max_frames=1"
+                          " --output=" +
+                          output;
+  EXPECT_EQ(RunApp(Flags() + cnn + " --cnn_precision=fp16", log), 1);
+  EXPECT_NE(
+      ReadText(log).find("--cnn_precision must be fp32 or bf16, not 'fp16'"),
+      std::string::npos)
+      << ReadText(log);
+  EXPECT_FALSE(fs::exists(output));
+
+  const int bf16 = RunApp(Flags() + cnn + " --cnn_precision=bf16", log);
+  if (EnergyNetwork::BFloat16Supported()) {
+    EXPECT_EQ(bf16, 0) << ReadText(log);
+    EXPECT_TRUE(fs::exists(output));
+  } else {
+    EXPECT_EQ(bf16, 1);
+    EXPECT_NE(ReadText(log).find("--cnn_precision=bf16 needs a CPU with "
+                                 "AVX512-BF16"),
+              std::string::npos)
+        << ReadText(log);
+    EXPECT_FALSE(fs::exists(output));
   }
 }
 

@@ -13,7 +13,11 @@
 namespace posesynth {
 
 struct CnnEnergyConfig {
-  std::string weights_path;   // for MakeEnergy("cnn", ...)
+  std::string weights_path;  // for MakeEnergy("cnn", ...)
+  // For MakeEnergy("cnn", ...): the arithmetic of the loaded network's
+  // forward pass (EnergyNetwork::SetForwardPrecision). A CnnEnergy made
+  // from a network keeps that network's.
+  CnnPrecision forward_precision = CnnPrecision::kFloat32;
   int max_triangles = 10000;  // the rendered mesh is decimated to this
   // Brachmann's energy in the residual energy, for weights whose header
   // gives it a weight (WeightsHeader::brachmann_weight > 0).

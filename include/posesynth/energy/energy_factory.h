@@ -19,9 +19,10 @@ struct EnergyFactoryConfig {
 };
 
 // The energies by name: "brachmann" (BrachmannEnergy), "cnn" (CnnEnergy
-// with the network of config.cnn.weights_path). Throws
-// posesynth::Error naming the known energies for any other name. Each call
-// makes a new instance (one per thread: energies render).
+// with the network of config.cnn.weights_path, computing in
+// config.cnn.forward_precision). Throws posesynth::Error naming the known
+// energies for any other name, and for a precision this machine lacks. Each
+// call makes a new instance (one per thread: energies render).
 std::unique_ptr<Energy> MakeEnergy(const std::string& name,
                                    const EnergyFactoryConfig& config);
 
