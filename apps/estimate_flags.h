@@ -46,9 +46,10 @@ DEFINE_int32(energy_max_triangles, 10000,
 DEFINE_string(cnn_weights, "",
               "energy cnn: weights file written by posesynth_train_cnn");
 DEFINE_string(cnn_precision, "fp32",
-              "energy cnn: arithmetic of the network, fp32 or bf16 (the "
-              "convolutions C2..C4 in bfloat16; needs a CPU with AVX512-BF16; "
-              "docs/performance.md)");
+              "energy cnn of posesynth_estimate and posesynth_ablate: "
+              "arithmetic of the network, fp32 or bf16 (the convolutions "
+              "C2..C4 in bfloat16; needs a CPU with AVX512-BF16; "
+              "docs/performance.md); training and tuning stay fp32");
 DEFINE_string(search_energy, "",
               "energy of the search (hypotheses, refinement); --energy then "
               "only chooses among the refined candidates (empty: --energy "
