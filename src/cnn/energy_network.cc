@@ -104,19 +104,30 @@ struct EnergyNetwork::Impl {
     const auto& b = conv_bfloat16;  // C2..C4: weight, bias
     torch::Tensor h =
         torch::tanh(torch::conv2d(x, p[0], p[1])).to(torch::kBFloat16);
-    h = torch::tanh(torch::conv2d(h, b[0], b[1]));
-    h = torch::max_pool2d(h, {2, 2}, {2, 2});
+    // The pools before their tanh, as Convolutions without `hidden`.
+    h = torch::tanh(
+        torch::max_pool2d(torch::conv2d(h, b[0], b[1]), {2, 2}, {2, 2}));
     h = torch::tanh(torch::conv2d(h, b[2], b[3]));
-    h = torch::tanh(torch::conv2d(h, b[4], b[5]));
-    return Head(torch::amax(h, {2, 3}).to(torch::kFloat32), nullptr);
+    h = torch::tanh(torch::amax(torch::conv2d(h, b[4], b[5]), {2, 3}));
+    return Head(h.to(torch::kFloat32), nullptr);
   }
 
   // C1..C4 and the max-pools: n x C x S x S -> n x conv4 (float32).
+  // tanh is increasing, so max(tanh(a), tanh(b)) = tanh(max(a, b)): without
+  // `hidden` (which holds the whole tanh maps) C2 and C4 pool first and take
+  // tanh of a quarter of C2's outputs and of C4's conv4 maxima only.
   torch::Tensor Convolutions(const torch::Tensor& x,
                              std::vector<torch::Tensor>* hidden) const {
     const auto& p = parameters;
+    if (!hidden) {
+      torch::Tensor h = torch::tanh(torch::conv2d(x, p[0], p[1]));
+      h = torch::tanh(
+          torch::max_pool2d(torch::conv2d(h, p[2], p[3]), {2, 2}, {2, 2}));
+      h = torch::tanh(torch::conv2d(h, p[4], p[5]));
+      return torch::tanh(torch::amax(torch::conv2d(h, p[6], p[7]), {2, 3}));
+    }
     auto keep = [hidden](const torch::Tensor& h) {
-      if (hidden) hidden->push_back(h);
+      hidden->push_back(h);
       return h;
     };
     torch::Tensor h = keep(torch::tanh(torch::conv2d(x, p[0], p[1])));

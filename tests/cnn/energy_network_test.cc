@@ -354,6 +354,29 @@ TEST_F(EnergyNetworkTest, GradientPassReportsTheSaturationOfItsForward) {
                           [](double s) { return s > 0.0 && s < 1.0; }));
 }
 
+// Forward pools C2 and C4 before their tanh; the gradient pass that reports
+// the saturation keeps the whole tanh maps and pools after: the same energies.
+TEST_F(EnergyNetworkTest, PoolingBeforeTanhGivesTheEnergiesOfPoolingAfter) {
+  Rng rng(23);
+  const CnnArchitecture a = TinyArchitecture();
+  EnergyNetwork network(a, rng);
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= 3.0f;  // so that the maxima and the tanh matter
+  network.SetParameters(p);
+  const CnnInput input = RandomInput(a, 4, rng);
+  const std::vector<double> pooled_first = network.Forward(input);
+  std::vector<double> share;
+  const std::vector<double> pooled_after =
+      network.AccumulateGradient(input, {1.0, 0.0, 0.0, 0.0}, &share);
+  ASSERT_EQ(pooled_after.size(), pooled_first.size());
+  for (size_t k = 0; k < pooled_first.size(); ++k) {
+    EXPECT_NEAR(pooled_first[k], pooled_after[k],
+                1e-6 * (1 + std::abs(pooled_after[k])))
+        << k;
+  }
+  EXPECT_NE(pooled_first[0], pooled_first[1]);
+}
+
 TEST_F(EnergyNetworkTest, ScaleOutputLayerScalesTheEnergy) {
   Rng rng(7);
   const CnnArchitecture a = TinyArchitecture();
