@@ -14,34 +14,77 @@
 #include "posesynth/energy/energy_factory.h"
 #include "posesynth/estimate/pose_estimator.h"
 
+// The flags start from the library's config structs, the one source of the
+// defaults (defined, so initialised, before the flags below); the paper's
+// values and posesynth's choices are set in configs/.
+namespace posesynth::flag_defaults {
+const PoseEstimatorConfig kEstimator;
+const BrachmannEnergyConfig kBrachmann;
+}  // namespace posesynth::flag_defaults
+
 // Hypotheses (Brachmann et al. 2014, Sec. 3.3).
-DEFINE_int32(num_hypotheses, 210, "RANSAC hypotheses kept");
-DEFINE_int64(hypothesis_max_attempts, 210000, "pixel triplets drawn at most");
-DEFINE_double(hypothesis_max_residual_diameters, 0.05,
-              "keep a hypothesis when its 3 pairs agree within this many "
-              "diameters");
-DEFINE_double(hypothesis_radius_diameters, 0.5,
-              "2nd and 3rd pixel within this many projected diameters");
+DEFINE_int32(num_hypotheses,
+             posesynth::flag_defaults::kEstimator.hypotheses.num_hypotheses,
+             "RANSAC hypotheses kept");
+DEFINE_int64(hypothesis_max_attempts,
+             posesynth::flag_defaults::kEstimator.hypotheses.max_attempts,
+             "pixel triplets drawn at most");
+DEFINE_double(
+    hypothesis_max_residual_diameters,
+    posesynth::flag_defaults::kEstimator.hypotheses.max_residual_diameters,
+    "keep a hypothesis when its 3 pairs agree within this many "
+    "diameters");
+DEFINE_double(
+    hypothesis_radius_diameters,
+    posesynth::flag_defaults::kEstimator.hypotheses.sample_radius_diameters,
+    "2nd and 3rd pixel within this many projected diameters");
 // Refinement (Brachmann et al. 2014, Sec. 3.3).
-DEFINE_string(refinement, "inlier", "refinement scheme (none, inlier, ...)");
-DEFINE_int32(inlier_num_refined, 25, "hypotheses refined by 'inlier'");
-DEFINE_double(inlier_threshold_mm, 20.0, "inlier distance");
-DEFINE_int32(inlier_max_steps, 100, "re-estimations per hypothesis");
-DEFINE_int32(inlier_min_inliers, 3, "stop below this many inliers");
-DEFINE_int32(inlier_window_px, 200, "mask window for the inlier search, px");
+DEFINE_string(refinement,
+              posesynth::flag_defaults::kEstimator.refinement_scheme.c_str(),
+              "refinement scheme (none, inlier, ...)");
+DEFINE_int32(inlier_num_refined,
+             posesynth::flag_defaults::kEstimator.refinement.inlier_num_refined,
+             "hypotheses refined by 'inlier'");
+DEFINE_double(
+    inlier_threshold_mm,
+    posesynth::flag_defaults::kEstimator.refinement.inlier_threshold_mm,
+    "inlier distance");
+DEFINE_int32(inlier_max_steps,
+             posesynth::flag_defaults::kEstimator.refinement.inlier_max_steps,
+             "re-estimations per hypothesis");
+DEFINE_int32(inlier_min_inliers,
+             posesynth::flag_defaults::kEstimator.refinement.inlier_min_inliers,
+             "stop below this many inliers");
+DEFINE_int32(inlier_window_px,
+             posesynth::flag_defaults::kEstimator.refinement.inlier_window_px,
+             "mask window for the inlier search, px");
 // Energy.
 DEFINE_string(energy, "brachmann",
               "energy (brachmann, cnn; posesynth_estimate also takes oracle: "
               "the truth's error, a diagnostic of the search's ceiling)");
-DEFINE_double(brachmann_depth_weight, 1.0, "lambda_depth");
-DEFINE_double(brachmann_coordinate_weight, 1.0, "lambda_coord");
-DEFINE_double(brachmann_probability_weight, 1.0, "lambda_obj");
-DEFINE_double(brachmann_depth_threshold_mm, 50.0, "tau_depth, mm");
-DEFINE_double(brachmann_coordinate_threshold_mm, 50.0, "tau_coord, mm");
-DEFINE_double(brachmann_min_probability, 0.01,
+DEFINE_double(brachmann_depth_weight,
+              posesynth::flag_defaults::kBrachmann.depth_weight,
+              "lambda_depth");
+DEFINE_double(brachmann_coordinate_weight,
+              posesynth::flag_defaults::kBrachmann.coordinate_weight,
+              "lambda_coord");
+DEFINE_double(brachmann_probability_weight,
+              posesynth::flag_defaults::kBrachmann.probability_weight,
+              "lambda_obj");
+DEFINE_double(brachmann_depth_threshold_mm,
+              posesynth::flag_defaults::kBrachmann.depth_threshold_mm,
+              "tau_depth, mm");
+DEFINE_double(brachmann_coordinate_threshold_mm,
+              posesynth::flag_defaults::kBrachmann.coordinate_threshold_mm,
+              "tau_coord, mm");
+DEFINE_double(brachmann_min_probability,
+              posesynth::flag_defaults::kBrachmann.min_probability,
               "-log p truncated at -log(this)");
-DEFINE_int32(brachmann_window_px, 128, "rendered window, px a side at most");
-DEFINE_int32(energy_max_triangles, 10000,
+DEFINE_int32(brachmann_window_px,
+             posesynth::flag_defaults::kBrachmann.window_px,
+             "rendered window, px a side at most");
+DEFINE_int32(energy_max_triangles,
+             posesynth::flag_defaults::kBrachmann.max_triangles,
              "meshes rendered inside energies are decimated to this");
 DEFINE_string(cnn_weights, "",
               "energy cnn: weights file written by posesynth_train_cnn");
@@ -57,18 +100,35 @@ DEFINE_string(search_energy, "",
 
 // The schemes' own settings (see configs/paper.flags, section estimate:
 // refinement schemes).
-DEFINE_int32(ceres_max_iterations, 10, "L-BFGS iterations of the Ceres stage");
-DEFINE_int32(ceres_max_energy_evaluations, 200,
+DEFINE_int32(
+    ceres_max_iterations,
+    posesynth::flag_defaults::kEstimator.refinement.ceres.max_iterations,
+    "L-BFGS iterations of the Ceres stage");
+DEFINE_int32(ceres_max_energy_evaluations,
+             posesynth::flag_defaults::kEstimator.refinement.ceres
+                 .max_energy_evaluations,
              "energy evaluations of one Ceres refinement");
-DEFINE_double(ceres_stencil_step_px, 1.0,
-              "central-difference step, pixels of silhouette motion");
-DEFINE_int32(ceres_num_starts, 1, "scheme ceres: hypotheses refined");
-DEFINE_int32(anneal_num_chains, 4, "scheme anneal: distinct starts");
-DEFINE_int32(anneal_steps, 50, "scheme anneal: Metropolis steps per chain");
-DEFINE_double(anneal_initial_temperature, 0.5,
-              "scheme anneal: initial temperature / hypothesis energy spread");
-DEFINE_double(anneal_final_temperature, 0.005,
-              "scheme anneal: final temperature / hypothesis energy spread");
+DEFINE_double(
+    ceres_stencil_step_px,
+    posesynth::flag_defaults::kEstimator.refinement.ceres.stencil_step_px,
+    "central-difference step, pixels of silhouette motion");
+DEFINE_int32(ceres_num_starts,
+             posesynth::flag_defaults::kEstimator.refinement.ceres_num_starts,
+             "scheme ceres: hypotheses refined");
+DEFINE_int32(anneal_num_chains,
+             posesynth::flag_defaults::kEstimator.refinement.anneal.num_chains,
+             "scheme anneal: distinct starts");
+DEFINE_int32(anneal_steps,
+             posesynth::flag_defaults::kEstimator.refinement.anneal.steps,
+             "scheme anneal: Metropolis steps per chain");
+DEFINE_double(
+    anneal_initial_temperature,
+    posesynth::flag_defaults::kEstimator.refinement.anneal.initial_temperature,
+    "scheme anneal: initial temperature / hypothesis energy spread");
+DEFINE_double(
+    anneal_final_temperature,
+    posesynth::flag_defaults::kEstimator.refinement.anneal.final_temperature,
+    "scheme anneal: final temperature / hypothesis energy spread");
 
 namespace posesynth {
 
