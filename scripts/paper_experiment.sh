@@ -96,7 +96,7 @@ elif [[ "${protocol}" == same_objects ]]; then
   cnn_data=(--cnn_train_dataset="${out}/lmo" --cnn_train_split=cnn_train
             --cnn_train_obj_ids="${lmo_ids}" --cnn_val_dataset="${out}/lmo"
             --cnn_val_split=cnn_val --cnn_val_obj_ids="${lmo_ids}"
-            --cnn_val_max_images=12 --cnn_forest="${out}/forest_lmo.bin")
+            --cnn_forest="${out}/forest_lmo.bin")
 else
   echo "paper_experiment.sh: PROTOCOL is paper or same_objects" >&2
   exit 1
