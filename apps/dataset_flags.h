@@ -6,8 +6,10 @@
 
 #include <gflags/gflags.h>
 
+#include <algorithm>
 #include <map>
 #include <string>
+#include <thread>
 
 #include "posesynth/estimate/dataset_runner.h"
 
@@ -36,6 +38,13 @@ inline DatasetRunInputs RunInputsFromFlags(
   inputs.num_threads = FLAGS_threads;
   inputs.progress_label = progress;
   return inputs;
+}
+
+// The torch threads of each frame's network when --threads frames run in
+// parallel: the cores shared among them, at least one.
+inline int TorchThreadsPerFrame() {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, cores / std::max(1, FLAGS_threads));
 }
 
 }  // namespace posesynth

@@ -20,7 +20,6 @@
 #include <map>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "app_flags.h"
@@ -243,10 +242,8 @@ int main(int argc, char** argv) {
         posesynth::ConfigureAllocatorForRendering();
         if (FLAGS_energy == "cnn") {
           // Frames run in parallel, each network with its share of the cores.
-          const int cores =
-              static_cast<int>(std::thread::hardware_concurrency());
           posesynth::ConfigureAllocatorForTorch(
-              std::max(1, cores / std::max(1, FLAGS_threads)));
+              posesynth::TorchThreadsPerFrame());
         }
         return posesynth::Run();
       });

@@ -15,14 +15,12 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "app_flags.h"
@@ -147,9 +145,8 @@ int main(int argc, char** argv) {
         // The energies render every pose they score; frames run in
         // parallel, each network with its share of the cores.
         posesynth::ConfigureAllocatorForRendering();
-        const int cores = static_cast<int>(std::thread::hardware_concurrency());
         posesynth::ConfigureAllocatorForTorch(
-            std::max(1, cores / std::max(1, FLAGS_threads)));
+            posesynth::TorchThreadsPerFrame());
         return posesynth::Run();
       });
 }
