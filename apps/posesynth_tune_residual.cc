@@ -8,8 +8,8 @@
 // posesynth_estimate --energy=cnn (docs/cnn_energy.md, "The learned energy
 // and Brachmann's as two experts"). Not in the paper.
 //
-//   posesynth_tune_residual --flagfile=configs/demo.flags --dataset=/tmp/lmo
-//       --split=cnn_val --forest=/tmp/forest.bin --cnn_weights=f.pscnn
+//   posesynth_tune_residual --flagfile=configs/demo.flags --dataset=D/lmo
+//       --split=cnn_val --forest=D/forest_lmo.bin --cnn_weights=f.pscnn
 //       --output_weights=residual.pscnn
 
 #include <gflags/gflags.h>
