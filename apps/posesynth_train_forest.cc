@@ -28,10 +28,19 @@
 #include "posesynth/core/error.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_evaluation.h"
+#include "posesynth/forest/forest_parameters.h"
 #include "posesynth/forest/forest_training_data.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/image_io.h"
 #include "posesynth/render/render_allocator.h"
+
+// The forest's flags start from the library's config structs, the one
+// source of the defaults (defined, so initialised, before the flags); the
+// paper's values and posesynth's choices are set in configs/.
+namespace posesynth::flag_defaults {
+const ForestParameters kForest;
+const TrainingDataOptions kTrainingData;
+}  // namespace posesynth::flag_defaults
 
 DEFINE_string(forest_dataset, "", "BOP dataset root (required)");
 DEFINE_string(forest_obj_ids, "",
@@ -39,31 +48,53 @@ DEFINE_string(forest_obj_ids, "",
 DEFINE_string(forest_train_split, "train", "split to train on");
 DEFINE_string(forest_eval_split, "test",
               "held-out split to evaluate on; empty: none");
-DEFINE_int32(forest_num_trees, 3, "trees");
-DEFINE_int32(forest_max_depth, 64, "maximum tree depth");
-DEFINE_int32(forest_min_samples_per_node, 50,
+DEFINE_int32(forest_num_trees, posesynth::flag_defaults::kForest.num_trees,
+             "trees");
+DEFINE_int32(forest_max_depth, posesynth::flag_defaults::kForest.max_depth,
+             "maximum tree depth");
+DEFINE_int32(forest_min_samples_per_node,
+             posesynth::flag_defaults::kForest.min_samples_per_node,
              "a split keeps at least this many pixels in each child");
-DEFINE_int32(forest_features_per_node, 1000, "random features tried per node");
-DEFINE_int32(forest_thresholds_per_feature, 10, "thresholds tried per feature");
-DEFINE_double(forest_max_offset_pxm, 20.0, "feature offsets, pixel * metre");
-DEFINE_int32(forest_cells_per_axis, 5, "split objective grid cells per axis");
-DEFINE_double(forest_mean_shift_bandwidth_mm, 25.0, "leaf mean-shift kernel");
-DEFINE_double(forest_probe_color_sigma_px, 0.0,
+DEFINE_int32(forest_features_per_node,
+             posesynth::flag_defaults::kForest.features_per_node,
+             "random features tried per node");
+DEFINE_int32(forest_thresholds_per_feature,
+             posesynth::flag_defaults::kForest.thresholds_per_feature,
+             "thresholds tried per feature");
+DEFINE_double(forest_max_offset_pxm,
+              posesynth::flag_defaults::kForest.max_offset_pxm,
+              "feature offsets, pixel * metre");
+DEFINE_int32(forest_cells_per_axis,
+             posesynth::flag_defaults::kForest.cells_per_axis,
+             "split objective grid cells per axis");
+DEFINE_double(forest_mean_shift_bandwidth_mm,
+              posesynth::flag_defaults::kForest.mean_shift_bandwidth_mm,
+              "leaf mean-shift kernel");
+DEFINE_double(forest_probe_color_sigma_px,
+              posesynth::flag_defaults::kForest.probe_smoothing.color_sigma_px,
               "features probe the colour blurred by this Gaussian sigma, px "
               "(0: unfiltered, as Brachmann et al. 2014)");
-DEFINE_int32(forest_probe_depth_median_px, 0,
+DEFINE_int32(forest_probe_depth_median_px,
+             posesynth::flag_defaults::kForest.probe_smoothing.depth_median_px,
              "features probe the depth median-filtered over this window, px "
              "(3 or 5; 0: unfiltered)");
-DEFINE_int32(forest_object_pixels_per_image, 1000,
+DEFINE_int32(forest_object_pixels_per_image,
+             posesynth::flag_defaults::kTrainingData.object_pixels_per_image,
              "training pixels per visible object instance and image");
-DEFINE_int32(forest_background_pixels_per_image, 1000,
-             "background training pixels per image");
-DEFINE_int32(forest_leaf_object_pixels_per_image, 0,
-             "per image and instance, pixels the leaves count, the "
-             "structure's included (at most --forest_object_pixels_per_image: "
-             "the structure's only)");
-DEFINE_int32(forest_leaf_background_pixels_per_image, 0,
-             "per image, background pixels the leaves count, likewise");
+DEFINE_int32(
+    forest_background_pixels_per_image,
+    posesynth::flag_defaults::kTrainingData.background_pixels_per_image,
+    "background training pixels per image");
+DEFINE_int32(
+    forest_leaf_object_pixels_per_image,
+    posesynth::flag_defaults::kTrainingData.leaf_object_pixels_per_image,
+    "per image and instance, pixels the leaves count, the "
+    "structure's included (at most --forest_object_pixels_per_image: "
+    "the structure's only)");
+DEFINE_int32(
+    forest_leaf_background_pixels_per_image,
+    posesynth::flag_defaults::kTrainingData.leaf_background_pixels_per_image,
+    "per image, background pixels the leaves count, likewise");
 DEFINE_int32(forest_max_train_images, 0, "train images used (0: all)");
 DEFINE_int32(forest_max_eval_images, 0, "evaluation images (0: all)");
 DEFINE_int32(forest_max_render_triangles, 20000,
