@@ -42,6 +42,14 @@
 #include "posesynth/train/training_object.h"
 #include "posesynth/train/validation_set.h"
 
+// The trainer's flags start from TrainerConfig, the one source of their
+// defaults (defined, so initialised, before the flags); the proposal's
+// sigmas, which TrainerConfig leaves at 0, are the program's. The paper's
+// values and posesynth's choices are set in configs/.
+namespace posesynth::flag_defaults {
+const TrainerConfig kTrainer;
+}  // namespace posesynth::flag_defaults
+
 DEFINE_string(cnn_train_dataset, "", "BOP root of the training images");
 DEFINE_string(cnn_train_split, "train", "split of the training images");
 DEFINE_string(cnn_train_obj_ids, "15",
@@ -67,9 +75,13 @@ DEFINE_double(cnn_brachmann_weight, 0.0,
               "alpha of posesynth's residual energy E = alpha E_B + f: the "
               "network learns a correction to Brachmann's energy (recorded in "
               "the weights; docs/cnn_energy.md); 0: the paper's energy, f");
-DEFINE_int32(cnn_steps, 100, "SGD steps");
-DEFINE_int32(cnn_validation_interval, 5, "validate after every n steps");
-DEFINE_int32(cnn_rate_cycle_steps, 5,
+DEFINE_int32(cnn_steps, posesynth::flag_defaults::kTrainer.num_steps,
+             "SGD steps");
+DEFINE_int32(cnn_validation_interval,
+             posesynth::flag_defaults::kTrainer.validation_interval,
+             "validate after every n steps");
+DEFINE_int32(cnn_rate_cycle_steps,
+             posesynth::flag_defaults::kTrainer.schedule.steps_per_cycle,
              "steps per learning-rate cycle t (Sec. 4.2: 5, one validation)");
 DEFINE_string(cnn_step_rule, "sgd",
               "sgd (Sec. 4.2) or layer_normalized (each layer moves by "
@@ -77,31 +89,45 @@ DEFINE_string(cnn_step_rule, "sgd",
 DEFINE_double(cnn_depth_clip_diameters, 0.0,
               "0: depth channels in mm (Sec. 3.3); > 0: in object diameters, "
               "clipped to +-this (posesynth's)");
-DEFINE_double(cnn_gamma0, 10.0, "gamma_0 of the rate schedule (Sec. 4.2)");
-DEFINE_double(cnn_lambda, 0.5, "lambda of the rate schedule (Sec. 4.2)");
-DEFINE_double(cnn_learning_rate_scale, 1e-4,
+DEFINE_double(cnn_gamma0, posesynth::flag_defaults::kTrainer.schedule.gamma0,
+              "gamma_0 of the rate schedule (Sec. 4.2)");
+DEFINE_double(cnn_lambda, posesynth::flag_defaults::kTrainer.schedule.lambda,
+              "lambda of the rate schedule (Sec. 4.2)");
+DEFINE_double(cnn_learning_rate_scale,
+              posesynth::flag_defaults::kTrainer.schedule.scale,
               "step = scale * gamma_t * gradient (the paper: proportional)");
-DEFINE_int32(cnn_truth_spread_count, 1,
+DEFINE_int32(cnn_truth_spread_count,
+             posesynth::flag_defaults::kTrainer.truth_spread.count,
              "poses that stand for the truth: H_gt and count - 1 draws "
              "around it (1: the paper; posesynth's TruthSpread)");
-DEFINE_double(cnn_truth_spread_rotation_rad, 0.05,
-              "rotation sigma of the truth's spread");
-DEFINE_double(cnn_truth_spread_translation_mm, 5.0,
-              "translation sigma of the truth's spread");
-DEFINE_int32(cnn_search_negatives, 0,
+DEFINE_double(
+    cnn_truth_spread_rotation_rad,
+    posesynth::flag_defaults::kTrainer.truth_spread.sigmas.rotation_rad,
+    "rotation sigma of the truth's spread");
+DEFINE_double(
+    cnn_truth_spread_translation_mm,
+    posesynth::flag_defaults::kTrainer.truth_spread.sigmas.translation_mm,
+    "translation sigma of the truth's spread");
+DEFINE_int32(cnn_search_negatives,
+             posesynth::flag_defaults::kTrainer.search_negatives,
              "the search's wrong poses (the refined estimate, then the "
              "hypotheses by energy) added per step as negatives of the "
              "truth's likelihood among them (posesynth's; docs/cnn_energy.md); "
              "0: the paper's chain samples only");
-DEFINE_int32(cnn_search_positives, 0,
+DEFINE_int32(cnn_search_positives,
+             posesynth::flag_defaults::kTrainer.search_positives,
              "with --cnn_search_negatives: the search's correct poses (by "
              "the criterion) added per step as positives beside H_gt "
              "(posesynth's); 0: H_gt alone");
-DEFINE_int32(cnn_metropolis_steps, 130, "Metropolis steps (Sec. 3.4)");
-DEFINE_int32(cnn_burn_in, 30, "discarded first steps (Sec. 3.4)");
+DEFINE_int32(cnn_metropolis_steps,
+             posesynth::flag_defaults::kTrainer.metropolis.num_steps,
+             "Metropolis steps (Sec. 3.4)");
+DEFINE_int32(cnn_burn_in, posesynth::flag_defaults::kTrainer.metropolis.burn_in,
+             "discarded first steps (Sec. 3.4)");
 DEFINE_double(cnn_sigma_rotation_rad, 0.02, "proposal Euler-vector sigma");
 DEFINE_double(cnn_sigma_translation_mm, 2.0, "proposal translation sigma");
-DEFINE_double(cnn_target_acceptance, 0.0,
+DEFINE_double(cnn_target_acceptance,
+              posesynth::flag_defaults::kTrainer.metropolis.target_acceptance,
               "in (0, 1): adapt the sigmas' scale during burn-in toward this "
               "acceptance; 0: fixed sigmas (the paper)");
 DEFINE_int32(cnn_threads, 2, "torch threads");
