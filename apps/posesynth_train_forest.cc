@@ -97,6 +97,7 @@ DEFINE_int32(
     "per image, background pixels the leaves count, likewise");
 DEFINE_int32(forest_max_train_images, 0, "train images used (0: all)");
 DEFINE_int32(forest_max_eval_images, 0, "evaluation images (0: all)");
+// The program's own default (TrainingDataOptions' 0 renders full meshes).
 DEFINE_int32(forest_max_render_triangles, 20000,
              "decimate meshes for ground-truth rendering (0: full meshes)");
 DEFINE_uint64(forest_seed, 1, "training seed");
