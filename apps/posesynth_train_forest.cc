@@ -16,8 +16,6 @@
 #include <glog/logging.h>
 
 #include <cstdio>
-#include <map>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -30,8 +28,8 @@
 #include "posesynth/forest/forest_evaluation.h"
 #include "posesynth/forest/forest_parameters.h"
 #include "posesynth/forest/forest_training_data.h"
+#include "posesynth/forest/forest_visualization.h"
 #include "posesynth/io/bop_dataset.h"
-#include "posesynth/io/image_io.h"
 #include "posesynth/render/render_allocator.h"
 
 // The forest's flags start from the library's config structs, the one
@@ -129,65 +127,6 @@ ForestParameters ParametersFromFlags() {
   p.probe_smoothing.depth_median_px = FLAGS_forest_probe_depth_median_px;
   p.Validate();
   return p;
-}
-
-void Visualize(const Forest& forest, const BopDataset& dataset) {
-  const std::vector<std::pair<int, int>> frames = SplitImages(
-      dataset, FLAGS_forest_eval_split, FLAGS_forest_visualize_images);
-  std::unique_ptr<Renderer> renderer;
-  std::map<int, int> mesh_ids;
-  for (const auto& [scene_id, im_id] : frames) {
-    const Frame frame =
-        dataset.LoadFrame(FLAGS_forest_eval_split, scene_id, im_id);
-    const ForestPrediction prediction =
-        forest.Predict(frame.rgb, frame.depth_mm, FLAGS_forest_num_threads);
-    const RenderOutput truth =
-        RenderGroundTruth(dataset, frame, FLAGS_forest_max_render_triangles,
-                          &renderer, &mesh_ids);
-    char stem[64];
-    std::snprintf(stem, sizeof(stem), "/%06d_%06d", scene_id, im_id);
-    const std::string base = FLAGS_forest_visualize + stem;
-    WriteColorImage(base + "_rgb.png", frame.rgb);
-    for (size_t k = 0; k < forest.objects().size(); ++k) {
-      const ObjectPrediction& object = prediction.objects[k];
-      const std::string prefix = base + "_obj" + std::to_string(object.obj_id);
-      WriteMaskImage(prefix + "_probability.png",
-                     ProbabilityImage(object.probability));
-      // The truth where an instance is visible: in its mask_visib (which
-      // knows the occluders that are not annotated) and in front of the
-      // other annotated objects in the rendering.
-      cv::Mat visible = cv::Mat::zeros(truth.label.size(), CV_8UC1);
-      for (size_t i = 0; i < frame.gt.size(); ++i) {
-        if (frame.gt[i].obj_id == object.obj_id) {
-          visible |=
-              (truth.label == static_cast<uint16_t>(i + 1)) &
-              dataset.LoadMaskVisib(FLAGS_forest_eval_split, scene_id, im_id,
-                                    static_cast<int>(i), truth.label.size());
-        }
-      }
-      cv::Mat true_coordinates =
-          CoordinateImage(truth.object_coordinates_mm, forest.objects()[k]);
-      true_coordinates.setTo(cv::Scalar(0, 0, 0), visible == 0);
-      WriteColorImage(prefix + "_truth_coordinates.png", true_coordinates);
-      // Coordinates where the object is likely (p > 0.5), as in Fig. 2b:
-      // each tree's, and the trees' combined.
-      const auto write_coordinates = [&](const std::string& path,
-                                         const cv::Mat& coordinates_mm) {
-        cv::Mat coordinates =
-            CoordinateImage(coordinates_mm, forest.objects()[k]);
-        coordinates.setTo(cv::Scalar(0, 0, 0), object.probability <= 0.5f);
-        WriteColorImage(path, coordinates);
-      };
-      for (int t = 0; t < object.num_trees(); ++t) {
-        write_coordinates(
-            prefix + "_tree" + std::to_string(t) + "_coordinates.png",
-            object.tree_coordinates_mm[t]);
-      }
-      write_coordinates(prefix + "_combined_coordinates.png",
-                        object.CombinedCoordinatesMm());
-    }
-    LOG(INFO) << "wrote " << base << "_*.png";
-  }
 }
 
 int Run() {
@@ -307,7 +246,16 @@ int Run() {
                            {"objects", rows}};
   }
   if (!FLAGS_forest_visualize.empty() && !FLAGS_forest_eval_split.empty()) {
-    Visualize(forest, dataset);
+    ForestVisualizationOptions visualization;
+    visualization.split = FLAGS_forest_eval_split;
+    visualization.max_images = FLAGS_forest_visualize_images;
+    visualization.num_threads = FLAGS_forest_num_threads;
+    visualization.max_render_triangles = FLAGS_forest_max_render_triangles;
+    visualization.output_dir = FLAGS_forest_visualize;
+    for (const std::string& stem :
+         WriteForestVisualization(forest, dataset, visualization)) {
+      LOG(INFO) << "wrote " << stem << "_*.png";
+    }
   }
   const std::string json_path =
       !FLAGS_forest_stats_json.empty()
