@@ -44,8 +44,7 @@ Validation ValidateOnSet(const DatasetRunInputs& inputs,
       Summarize(EvaluatePoseEstimates(*inputs.dataset, estimates.Results(),
                                       set.evaluation))
           .all_instances;
-  return Validation{100.0 * all.num_correct / all.num_instances,
-                    all.num_instances};
+  return Validation{all.PercentCorrect(), all.num_instances};
 }
 
 }  // namespace posesynth
