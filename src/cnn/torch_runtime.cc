@@ -1,11 +1,11 @@
 #include "posesynth/cnn/torch_runtime.h"
 
 #include <ATen/Parallel.h>
-#include <malloc.h>
 
 #include <string>
 
 #include "posesynth/core/error.h"
+#include "posesynth/core/large_buffer_allocator.h"
 #include "torch_errors.h"
 
 namespace posesynth {
@@ -15,8 +15,7 @@ void ConfigureAllocatorForTorch(int num_threads) {
     throw Error("ConfigureAllocatorForTorch: num_threads " +
                 std::to_string(num_threads) + " must be positive");
   }
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  ConfigureAllocatorForLargeBuffers();
   TranslateTorchErrors("ConfigureAllocatorForTorch",
                        [num_threads] { at::set_num_threads(num_threads); });
 }

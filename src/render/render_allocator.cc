@@ -1,12 +1,9 @@
 #include "posesynth/render/render_allocator.h"
 
-#include <malloc.h>
+#include "posesynth/core/large_buffer_allocator.h"
 
 namespace posesynth {
 
-void ConfigureAllocatorForRendering() {
-  mallopt(M_MMAP_MAX, 0);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-}
+void ConfigureAllocatorForRendering() { ConfigureAllocatorForLargeBuffers(); }
 
 }  // namespace posesynth

@@ -89,11 +89,11 @@ struct ShadingOptions {
 // on the calling thread; by default one per CPU, which then compete with
 // other work such as torch's threads).
 //
-// Memory: the first renderer of a process sets glibc's malloc to keep freed
-// memory (mallopt(M_MMAP_MAX, 0), mallopt(M_TRIM_THRESHOLD, 1 GiB)), as
-// cnn/torch_runtime.h does for libtorch: llvmpipe allocates its vertex and
-// binning buffers on every draw, and mapping and unmapping them made renders
-// of 40k triangles six times slower.
+// Memory: programs that render call ConfigureAllocatorForRendering
+// (render/render_allocator.h) at start-up, so that glibc keeps freed memory
+// on every thread: llvmpipe allocates its vertex and binning buffers on
+// every draw, and mapping and unmapping them made renders of 40k triangles
+// six times slower.
 //
 // Cost grows with the triangle count (DESIGN.md: about 0.12 us per
 // triangle); meshes used inside energies should be decimated beforehand
