@@ -87,6 +87,11 @@ if(POSESYNTH_HAS_X86_64_V2 AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_compile_options(posesynth_forest PRIVATE -march=x86-64-v2)
 endif()
 posesynth_module(cnn PUBLIC posesynth_core PRIVATE ${TORCH_LIBRARIES})
+# TanhInPlace's loop computes both sides of its conditional expressions;
+# only without trapping math may the compiler vectorise it for AVX2 and SSE2
+# (AVX-512 masks the sides).
+set_source_files_properties(src/cnn/vector_tanh.cc PROPERTIES COMPILE_OPTIONS
+                            -fno-trapping-math)
 posesynth_module(energy PUBLIC posesynth_forest posesynth_render posesynth_cnn
                  posesynth_eval)
 posesynth_module(estimate PUBLIC posesynth_energy PRIVATE OpenMP::OpenMP_CXX)

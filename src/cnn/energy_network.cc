@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "posesynth/cnn/vector_tanh.h"
 #include "posesynth/core/error.h"
 #include "torch_errors.h"
 
@@ -102,14 +103,25 @@ struct EnergyNetwork::Impl {
     if (precision == CnnPrecision::kFloat32) return Forward(x);
     const auto& p = parameters;
     const auto& b = conv_bfloat16;  // C2..C4: weight, bias
-    torch::Tensor h =
-        torch::tanh(torch::conv2d(x, p[0], p[1])).to(torch::kBFloat16);
+    torch::Tensor h = Tanh(torch::conv2d(x, p[0], p[1])).to(torch::kBFloat16);
     // The pools before their tanh, as Convolutions without `hidden`.
     h = torch::tanh(
         torch::max_pool2d(torch::conv2d(h, b[0], b[1]), {2, 2}, {2, 2}));
     h = torch::tanh(torch::conv2d(h, b[2], b[3]));
     h = torch::tanh(torch::amax(torch::conv2d(h, b[4], b[5]), {2, 3}));
     return Head(h.to(torch::kFloat32), nullptr);
+  }
+
+  // tanh of an activation that nothing else refers to: in place by
+  // TanhInPlace (cnn/vector_tanh.h, vectorised; torch's is scalar here) where
+  // no gradient flows through it, torch's tanh with its backward otherwise.
+  static torch::Tensor Tanh(torch::Tensor h) {
+    if (h.requires_grad() || h.scalar_type() != torch::kFloat32 ||
+        !h.is_non_overlapping_and_dense()) {
+      return torch::tanh(h);
+    }
+    TanhInPlace(h.data_ptr<float>(), h.numel());
+    return h;
   }
 
   // C1..C4 and the max-pools: n x C x S x S -> n x conv4 (float32).
@@ -120,11 +132,10 @@ struct EnergyNetwork::Impl {
                              std::vector<torch::Tensor>* hidden) const {
     const auto& p = parameters;
     if (!hidden) {
-      torch::Tensor h = torch::tanh(torch::conv2d(x, p[0], p[1]));
-      h = torch::tanh(
-          torch::max_pool2d(torch::conv2d(h, p[2], p[3]), {2, 2}, {2, 2}));
-      h = torch::tanh(torch::conv2d(h, p[4], p[5]));
-      return torch::tanh(torch::amax(torch::conv2d(h, p[6], p[7]), {2, 3}));
+      torch::Tensor h = Tanh(torch::conv2d(x, p[0], p[1]));
+      h = Tanh(torch::max_pool2d(torch::conv2d(h, p[2], p[3]), {2, 2}, {2, 2}));
+      h = Tanh(torch::conv2d(h, p[4], p[5]));
+      return Tanh(torch::amax(torch::conv2d(h, p[6], p[7]), {2, 3}));
     }
     auto keep = [hidden](const torch::Tensor& h) {
       hidden->push_back(h);
@@ -146,8 +157,8 @@ struct EnergyNetwork::Impl {
       if (hidden) hidden->push_back(h);
       return h;
     };
-    torch::Tensor h = keep(torch::tanh(torch::linear(features, p[8], p[9])));
-    h = keep(torch::tanh(torch::linear(h, p[10], p[11])));
+    torch::Tensor h = keep(Tanh(torch::linear(features, p[8], p[9])));
+    h = keep(Tanh(torch::linear(h, p[10], p[11])));
     return torch::linear(h, p[12], p[13]).squeeze(1);
   }
 

@@ -8,7 +8,11 @@
 //                           torch threads, float32 and (where supported)
 //                           bfloat16 convolutions;
 //   BM_CnnLikelihoodGradient the backward pass of one maximum-likelihood
-//                           step (the ground truth and 100 samples).
+//                           step (the ground truth and 100 samples);
+//   BM_Tanh                 tanh of as many floats as C1's output at batch
+//                           32 (39.3M), on one thread: std::tanh float by
+//                           float against TanhInPlace's kernels
+//                           (cnn/vector_tanh.h), in ns per float.
 // Counters: ms/pose, GFLOP/s (forward FLOP; backward counted as twice
 // forward), peak GFLOP/s (the peak of the precision used, all cores,
 // measured right after the timed loop) and %peak. Times are wall-clock
@@ -19,11 +23,14 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cmath>
 #include <thread>
+#include <vector>
 
 #include "machine_peak.h"
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/cnn/torch_runtime.h"
+#include "posesynth/cnn/vector_tanh.h"
 
 namespace posesynth {
 namespace {
@@ -141,6 +148,45 @@ BENCHMARK(BM_CnnLikelihoodGradient)
     ->Args({101, 2})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+// Arg: 0 std::tanh, 1 AVX-512, 2 AVX2, 3 SSE2 (skipped where the CPU lacks
+// it).
+void BM_Tanh(benchmark::State& state) {
+  ConfigureAllocatorForTorch(1);
+  const VectorIsa isas[] = {VectorIsa::kAvx512, VectorIsa::kAvx2,
+                            VectorIsa::kSse2};
+  const int kernel = static_cast<int>(state.range(0));
+  if (kernel > 0 && !VectorIsaSupported(isas[kernel - 1])) {
+    state.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  const int64_t count = int64_t{32} * 128 * 98 * 98;
+  Rng rng(5);
+  std::vector<float> source(static_cast<size_t>(count));
+  for (float& v : source) v = static_cast<float>(rng.Uniform(-3, 3));
+  std::vector<float> values = source;
+  double kernel_s = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    values = source;
+    state.ResumeTiming();
+    const auto start = std::chrono::steady_clock::now();
+    if (kernel == 0) {
+      for (float& v : values) v = std::tanh(v);
+    } else {
+      TanhInPlace(values.data(), count, isas[kernel - 1]);
+    }
+    kernel_s += Seconds(start);
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.counters["ns/float"] =
+      1e9 * kernel_s /
+      (static_cast<double>(count) * static_cast<double>(state.iterations()));
+  const char* names[] = {"std::tanh", "avx512", "avx2", "sse2"};
+  state.SetLabel(names[kernel]);
+}
+BENCHMARK(BM_Tanh)->ArgName("kernel")->DenseRange(0, 3)->UseRealTime()->Unit(
+    benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace posesynth
