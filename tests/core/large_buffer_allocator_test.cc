@@ -15,10 +15,12 @@ extern char end;
 namespace posesynth {
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
+// Whether malloc is glibc's: the sanitizers bring allocators of their own.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr bool kGlibcMalloc = false;
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
 constexpr bool kGlibcMalloc = false;
 #else
 constexpr bool kGlibcMalloc = true;
