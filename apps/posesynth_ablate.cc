@@ -34,6 +34,7 @@
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/rasterizer_threads.h"
 #include "posesynth/render/render_allocator.h"
 
 DEFINE_string(ablate_schemes, "",
@@ -50,6 +51,7 @@ int Run() {
   if (FLAGS_dataset.empty()) throw Error("--dataset is required");
   if (FLAGS_forest.empty()) throw Error("--forest is required");
   if (FLAGS_threads < 1) throw Error("--threads must be >= 1");
+  RasterizeOnTheDrawingThread();
   const BopDataset dataset(FLAGS_dataset);
   std::vector<int> obj_ids = ParseIdList("objects", FLAGS_objects);
   std::vector<std::string> schemes = SplitList(FLAGS_ablate_schemes);

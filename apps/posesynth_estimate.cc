@@ -16,7 +16,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <memory>
 #include <string>
@@ -41,6 +40,7 @@
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_results.h"
 #include "posesynth/io/image_io.h"
+#include "posesynth/render/rasterizer_threads.h"
 #include "posesynth/render/render_allocator.h"
 #include "posesynth/render/renderer.h"
 
@@ -113,8 +113,8 @@ int Run() {
       FLAGS_shard >= FLAGS_num_shards || FLAGS_threads < 1) {
     throw Error("--shard must lie in [0, --num_shards) and --threads >= 1");
   }
-  // llvmpipe renders on the calling thread; parallelism comes from --threads.
-  setenv("LP_NUM_THREADS", "0", 0);
+  // Parallelism comes from --threads.
+  RasterizeOnTheDrawingThread();
 
   const BopDataset dataset(FLAGS_dataset);
   const Forest forest = LoadForestWithFlags(FLAGS_forest);

@@ -35,6 +35,7 @@
 #include "posesynth/estimate/pose_estimator.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/rasterizer_threads.h"
 #include "posesynth/train/inference_chain_start.h"
 #include "posesynth/train/maximum_likelihood_trainer.h"
 #include "posesynth/train/training_instance.h"
@@ -144,6 +145,7 @@ int Run() {
         "--cnn_output_dir are required");
   }
   ConfigureAllocatorForTorch(FLAGS_cnn_threads);
+  RasterizeOnTheDrawingThread();
   LOG(INFO) << "posesynth_train_cnn, seed " << FLAGS_cnn_seed
             << ", configuration:\n"
             << gflags::CommandlineFlagsIntoString();

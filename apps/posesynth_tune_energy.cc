@@ -32,6 +32,7 @@
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/rasterizer_threads.h"
 #include "posesynth/render/render_allocator.h"
 
 DEFINE_string(dataset, "", "BOP dataset root of the validation split");
@@ -60,6 +61,7 @@ int Run() {
     throw Error("--dataset and --forest are required");
   }
   const std::vector<int> ids = ParseIdList("objects", FLAGS_objects);
+  RasterizeOnTheDrawingThread();
   const BopDataset dataset(FLAGS_dataset);
   const Forest forest = LoadForestWithFlags(FLAGS_forest);
   std::set<int> wanted(ids.begin(), ids.end());

@@ -34,6 +34,7 @@
 #include "posesynth/estimate/dataset_runner.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/render/rasterizer_threads.h"
 #include "posesynth/render/render_allocator.h"
 #include "posesynth/train/brachmann_weight_selection.h"
 
@@ -72,7 +73,7 @@ int Run() {
         "required");
   }
   if (FLAGS_threads < 1) throw Error("--threads must be >= 1");
-  setenv("LP_NUM_THREADS", "0", 0);  // llvmpipe renders on the calling thread
+  RasterizeOnTheDrawingThread();
   const std::vector<double> weights =
       ParseWeights(FLAGS_residual_brachmann_weights);
   EnergyNetwork network = EnergyNetwork::Load(FLAGS_cnn_weights);

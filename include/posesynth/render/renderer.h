@@ -87,7 +87,8 @@ struct ShadingOptions {
 // environment variable LP_NUM_THREADS, read once when the first renderer of
 // the process is created, sets llvmpipe's rasteriser threads (0 = rasterise
 // on the calling thread; by default one per CPU, which then compete with
-// other work such as torch's threads).
+// other work such as torch's threads; RasterizeOnTheDrawingThread in
+// render/rasterizer_threads.h sets 0 for small windows).
 //
 // Memory: programs that render call ConfigureAllocatorForRendering
 // (render/render_allocator.h) at start-up, so that glibc keeps freed memory
