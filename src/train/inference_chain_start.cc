@@ -33,10 +33,19 @@ MaximumLikelihoodTrainer::ChainStart InferenceChainStarts::Start(int example,
     return start;
   }
   start.pose = estimator_.Refine(instance.observation, hypotheses, rng).pose;
+  // Each candidate costs an ADD (ADD-S) of the pose: stop once both lists
+  // hold what is wanted (at once where nothing is).
+  const auto both_full = [&] {
+    return start.wrong_candidates.size() >= wrong_wanted_ &&
+           start.right_candidates.size() >= right_wanted_;
+  };
   const PoseErrors& errors = *instance.object->errors;
-  AddSearchCandidate(start.pose, instance.truth, errors, wrong_wanted_,
-                     right_wanted_, &start);
+  if (!both_full()) {
+    AddSearchCandidate(start.pose, instance.truth, errors, wrong_wanted_,
+                       right_wanted_, &start);
+  }
   for (const ScoredPose& hypothesis : hypotheses) {
+    if (both_full()) break;
     AddSearchCandidate(hypothesis.pose, instance.truth, errors, wrong_wanted_,
                        right_wanted_, &start);
   }
