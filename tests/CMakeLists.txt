@@ -92,7 +92,8 @@ if(TARGET posesynth_energy_tests AND TARGET app_posesynth_tune_energy)
   add_dependencies(posesynth_energy_tests app_posesynth_tune_energy)
 endif()
 if(TARGET posesynth_synth_tests AND TARGET app_posesynth_generate)
-  add_dependencies(posesynth_synth_tests app_posesynth_generate)
+  add_dependencies(posesynth_synth_tests app_posesynth_generate
+                   app_posesynth_stand_in_depth)
 endif()
 if(TARGET posesynth_train_tests AND TARGET app_posesynth_train_cnn)
   add_dependencies(posesynth_train_tests app_posesynth_train_cnn

@@ -1,0 +1,178 @@
+// End-to-end: the posesynth_stand_in_depth program on the bundled LM-O
+// frames (colour only). It writes a BOP dataset that reads back with the
+// frames' colour and ground truth, a depth image per frame, and the models;
+// the same seed gives the same files; each bad input ends it with exit code
+// 1 and a message naming the flag or file and the problem.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "../app_testing.h"
+#include "posesynth/io/bop_dataset.h"
+
+namespace posesynth {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kApp = POSESYNTH_BINARY_DIR "/posesynth_stand_in_depth";
+const std::string kLmoRoot = POSESYNTH_SOURCE_DIR "/data/lmo";
+
+using testing::ReadText;
+
+class StandInDepthAppTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::ProcessTestDir("stand_in_depth_app_test") + "/" +
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  int Run(const std::string& arguments, const std::string& log) {
+    return testing::RunProgram(kApp, arguments, log);
+  }
+
+  std::string dir_;
+};
+
+TEST_F(StandInDepthAppTest, WritesADatasetWithTheFramesAndADepthEach) {
+  const std::string out = dir_ + "/out";
+  const std::string log = dir_ + "/log.txt";
+  ASSERT_EQ(Run("--dataset=" + kLmoRoot + " --output_dir=" + out, log), 0)
+      << ReadText(log);
+  EXPECT_NE(ReadText(log).find("posesynth_stand_in_depth: seed 1"),
+            std::string::npos);
+  const BopDataset source(kLmoRoot);
+  const BopDataset written(out);
+  EXPECT_TRUE(fs::exists(out + "/models/models_info.json"));
+  ASSERT_EQ(written.SceneIds("test"), source.SceneIds("test"));
+  int frames = 0;
+  for (int scene_id : source.SceneIds("test")) {
+    ASSERT_EQ(written.ImageIds("test", scene_id),
+              source.ImageIds("test", scene_id));
+    for (int im_id : source.ImageIds("test", scene_id)) {
+      const Frame before = source.LoadFrame("test", scene_id, im_id);
+      const Frame after = written.LoadFrame("test", scene_id, im_id);
+      ASSERT_FALSE(after.depth_mm.empty()) << im_id;
+      ASSERT_EQ(after.depth_mm.size(), before.rgb.size());
+      EXPECT_EQ(cv::norm(after.rgb, before.rgb, cv::NORM_INF), 0.0) << im_id;
+      ASSERT_EQ(after.gt.size(), before.gt.size());
+      for (size_t k = 0; k < before.gt.size(); ++k) {
+        EXPECT_EQ(after.gt[k].obj_id, before.gt[k].obj_id);
+        EXPECT_LT((after.gt[k].pose.translation_mm() -
+                   before.gt[k].pose.translation_mm())
+                      .norm(),
+                  1e-3);
+      }
+      EXPECT_EQ(after.gt_info.size(), before.gt_info.size());
+      // The plane fills a fifth of the lowest view (image 499, about 10
+      // degrees above the table) and more of the others; depths in the
+      // Kinect's range, and every object's centre at about its own depth or
+      // nearer (an occluder in front).
+      const double measured =
+          cv::countNonZero(after.depth_mm > 0) / double(after.depth_mm.total());
+      EXPECT_GT(measured, 0.15) << im_id;
+      double min_mm = 0.0, max_mm = 0.0;
+      cv::minMaxLoc(after.depth_mm, &min_mm, &max_mm, nullptr, nullptr,
+                    after.depth_mm > 0);
+      EXPECT_GE(min_mm, 300.0);
+      EXPECT_LE(max_mm, 4000.0);
+      for (const GroundTruthInstance& truth : after.gt) {
+        const Eigen::Vector2d uv =
+            after.camera.Project(truth.pose.translation_mm());
+        const float depth =
+            after.depth_mm.at<float>(static_cast<int>(std::lround(uv.y())),
+                                     static_cast<int>(std::lround(uv.x())));
+        if (depth == 0.0f) continue;  // shadowed or dropped
+        EXPECT_LT(depth, truth.pose.translation_mm().z() + 150.0)
+            << "object " << truth.obj_id << " in image " << im_id;
+      }
+      ++frames;
+    }
+  }
+  EXPECT_EQ(frames, 3);
+}
+
+TEST_F(StandInDepthAppTest, TheSeedDecidesTheFiles) {
+  const std::string depth = "/test/000002/depth/000008.png";
+  for (const char* run : {"a", "b"}) {
+    ASSERT_EQ(Run("--dataset=" + kLmoRoot + " --output_dir=" + dir_ + "/" +
+                      run + " --object_colors=rendered",
+                  dir_ + "/log.txt"),
+              0)
+        << ReadText(dir_ + "/log.txt");
+  }
+  ASSERT_EQ(Run("--dataset=" + kLmoRoot + " --output_dir=" + dir_ +
+                    "/c --object_colors=rendered --seed=2",
+                dir_ + "/log.txt"),
+            0);
+  EXPECT_EQ(ReadText(dir_ + "/a" + depth), ReadText(dir_ + "/b" + depth));
+  EXPECT_NE(ReadText(dir_ + "/a" + depth), ReadText(dir_ + "/c" + depth));
+  const std::string rgb = "/test/000002/rgb/000008.png";
+  EXPECT_EQ(ReadText(dir_ + "/a" + rgb), ReadText(dir_ + "/b" + rgb));
+  EXPECT_NE(ReadText(dir_ + "/a" + rgb), ReadText(dir_ + "/c" + rgb));
+}
+
+TEST_F(StandInDepthAppTest, FlatColoursAreOneGrey) {
+  const std::string out = dir_ + "/out";
+  ASSERT_EQ(Run("--dataset=" + kLmoRoot + " --output_dir=" + out +
+                    " --object_colors=flat",
+                dir_ + "/log.txt"),
+            0);
+  const Frame frame = BopDataset(out).LoadFrame("test", 2, 8);
+  double min_value = 0.0, max_value = 0.0;
+  cv::minMaxLoc(frame.rgb.reshape(1), &min_value, &max_value);
+  EXPECT_EQ(min_value, 128.0);
+  EXPECT_EQ(max_value, 128.0);
+}
+
+TEST_F(StandInDepthAppTest, BadInputsAreNamedAndExitWithOne) {
+  std::ofstream(dir_ + "/a_file") << "not a directory\n";
+  fs::create_directories(dir_ + "/models_only/models");
+  fs::copy_file(kLmoRoot + "/models/models_info.json",
+                dir_ + "/models_only/models/models_info.json");
+  struct BadInput {
+    std::string name, arguments, message;
+  };
+  const std::string lmo = " --dataset=" + kLmoRoot;
+  const std::string out = " --output_dir=" + dir_ + "/out";
+  const std::vector<BadInput> inputs = {
+      {"no_dataset", out, "posesynth_stand_in_depth: --dataset is required"},
+      {"no_output_dir", lmo,
+       "posesynth_stand_in_depth: --output_dir is required"},
+      {"missing_dataset", out + " --dataset=" + dir_ + "/no_such_dataset",
+       "posesynth_stand_in_depth: " + dir_ +
+           "/no_such_dataset: BOP dataset root is not a directory"},
+      {"unknown_colours", lmo + out + " --object_colors=sepia",
+       "posesynth_stand_in_depth: --object_colors must be real, rendered or "
+       "flat, not 'sepia'"},
+      {"plane_not_positive", lmo + out + " --plane_size_mm=0",
+       "posesynth_stand_in_depth: --plane_size_mm must be positive"},
+      {"models_root_without_meshes",
+       lmo + out + " --models=" + dir_ + "/models_only",
+       "posesynth_stand_in_depth: " + dir_ +
+           "/models_only/models/obj_000001.ply: mesh file missing"},
+      {"output_under_a_file", lmo + " --output_dir=" + dir_ + "/a_file/out",
+       "posesynth_stand_in_depth: " + dir_ +
+           "/a_file/out/models: cannot copy " + kLmoRoot +
+           "/models into it (Not a directory)"},
+  };
+  int n = 0;
+  for (const BadInput& input : inputs) {
+    const std::string log = dir_ + "/" + input.name + ".txt";
+    EXPECT_EQ(Run(input.arguments, log), 1)
+        << input.name << ": " << ReadText(log);
+    testing::RecordLoggedError(log, "error_message_" + std::to_string(++n));
+    EXPECT_NE(ReadText(log).find(input.message), std::string::npos)
+        << input.name << ": " << ReadText(log);
+  }
+  EXPECT_FALSE(fs::exists(dir_ + "/out/test"));
+}
+
+}  // namespace
+}  // namespace posesynth
