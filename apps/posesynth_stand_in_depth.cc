@@ -1,8 +1,9 @@
 // posesynth_stand_in_depth: gives the colour frames of a dataset without
 // depth (such as LM-O's RGB frames) a stand-in depth image made from their
 // ground truth: the annotated models at their poses on a plane fitted under
-// them, measured by the Kinect model (synth/stand_in_depth.h). Writes a BOP
-// dataset (the frames' colour, or the objects re-rendered over it with
+// them, before a wall, measured by the Kinect model (synth/stand_in_depth.h).
+// Writes a BOP dataset (the frames' colour, or the objects re-rendered over it
+// with
 // --object_colors=rendered, the stand-in depth, the ground truth, the
 // models) on which posesynth_estimate and posesynth_eval run as on any
 // other. For measurement only: what fails there fails through the colour.
@@ -16,6 +17,8 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +42,12 @@ DEFINE_string(models, "",
 DEFINE_string(output_dir, "", "Root of the dataset written (required).");
 DEFINE_double(plane_size_mm, 4000.0,
               "Side of the square support plane under the objects.");
+DEFINE_double(wall_distance_mm, 2000.0,
+              "A wall this far behind the objects' centre, perpendicular "
+              "to the plane, facing the camera (0: no wall).");
+DEFINE_int32(depth_shift_px, 0,
+             "Shifts the depth image this many pixels to the right of the "
+             "colour image: a registration error between the two sensors.");
 DEFINE_string(object_colors, "real",
               "real: the frames' colours; rendered: the objects' pixels "
               "replaced by their renders with the generator's shading and "
@@ -94,6 +103,9 @@ int Run() {
   }
   if (!(FLAGS_plane_size_mm > 0.0)) {
     throw Error("--plane_size_mm must be positive");
+  }
+  if (!(FLAGS_wall_distance_mm >= 0.0)) {
+    throw Error("--wall_distance_mm must be 0 (no wall) or positive");
   }
   const BopDataset dataset(FLAGS_dataset);
   const BopDataset models(FLAGS_models.empty() ? FLAGS_dataset : FLAGS_models);
@@ -160,11 +172,25 @@ int Run() {
       const SupportPlane plane = FitSupportPlane(points_mm);
       objects.push_back({mesh_ids[-1], SupportPlanePose(plane),
                          static_cast<uint16_t>(frame.gt.size() + 1)});
+      const std::optional<Pose> wall =
+          FLAGS_wall_distance_mm > 0.0
+              ? BackWallPose(plane, FLAGS_wall_distance_mm, FLAGS_plane_size_mm)
+              : std::nullopt;
+      if (wall) {
+        objects.push_back(
+            {mesh_ids[-1], *wall, static_cast<uint16_t>(frame.gt.size() + 2)});
+      }
 
       Rng image_rng = rng.Fork(1 + static_cast<uint64_t>(scene_id) * 1000000 +
                                static_cast<uint64_t>(im_id));
-      const cv::Mat depth_mm = RenderStandInDepth(*renderer, frame.camera,
-                                                  objects, kinect, image_rng);
+      cv::Mat depth_mm = RenderStandInDepth(*renderer, frame.camera, objects,
+                                            kinect, image_rng);
+      if (FLAGS_depth_shift_px != 0) {
+        const cv::Mat shift =
+            (cv::Mat_<double>(2, 3) << 1, 0, FLAGS_depth_shift_px, 0, 1, 0);
+        cv::warpAffine(depth_mm.clone(), depth_mm, shift, depth_mm.size(),
+                       cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0.0);
+      }
       cv::Mat rgb = frame.rgb.clone();
       if (FLAGS_object_colors == "flat") rgb.setTo(cv::Scalar::all(128));
       if (FLAGS_object_colors == "rendered") {

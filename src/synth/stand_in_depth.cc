@@ -71,6 +71,23 @@ Pose SupportPlanePose(const SupportPlane& plane) {
   return Pose(rotation, plane.center_mm);
 }
 
+std::optional<Pose> BackWallPose(const SupportPlane& plane, double distance_mm,
+                                 double side_mm) {
+  // The camera's foot on the plane, offset_mm * normal, seen from the
+  // plane's centre: the wall faces that way.
+  const Eigen::Vector3d towards_camera =
+      plane.offset_mm * plane.normal - plane.center_mm;
+  if (towards_camera.norm() < std::sin(M_PI / 180.0) * plane.center_mm.norm()) {
+    return std::nullopt;
+  }
+  const Eigen::Vector3d z = towards_camera.normalized();
+  const Eigen::Vector3d y = plane.normal;
+  Eigen::Matrix3d rotation;
+  rotation << y.cross(z), y, z;
+  return Pose(rotation,
+              plane.center_mm - distance_mm * z + 0.5 * side_mm * plane.normal);
+}
+
 cv::Mat RenderStandInDepth(Renderer& renderer, const Camera& camera,
                            const std::vector<RenderObject>& objects,
                            const KinectNoiseModel& kinect, Rng& rng) {

@@ -118,6 +118,28 @@ TEST_F(StandInDepthAppTest, TheSeedDecidesTheFiles) {
   EXPECT_NE(ReadText(dir_ + "/a" + rgb), ReadText(dir_ + "/c" + rgb));
 }
 
+// The shift moves the depth image against the colour, nothing else: with
+// the same seed, column x of the shifted depth is column x - 4 of the
+// unshifted one, and the first 4 columns have no depth.
+TEST_F(StandInDepthAppTest, DepthShiftMovesTheDepthImageToTheRight) {
+  for (const char* shift : {"0", "4"}) {
+    ASSERT_EQ(Run("--dataset=" + kLmoRoot + " --output_dir=" + dir_ + "/" +
+                      shift + " --depth_shift_px=" + shift,
+                  dir_ + "/log.txt"),
+              0)
+        << ReadText(dir_ + "/log.txt");
+  }
+  const cv::Mat base = BopDataset(dir_ + "/0").LoadFrame("test", 2, 8).depth_mm;
+  const cv::Mat shifted =
+      BopDataset(dir_ + "/4").LoadFrame("test", 2, 8).depth_mm;
+  ASSERT_EQ(base.size(), shifted.size());
+  EXPECT_EQ(cv::countNonZero(shifted.colRange(0, 4)), 0);
+  EXPECT_EQ(cv::norm(shifted.colRange(4, shifted.cols),
+                     base.colRange(0, base.cols - 4), cv::NORM_INF),
+            0.0);
+  EXPECT_GT(cv::countNonZero(base), 0);
+}
+
 TEST_F(StandInDepthAppTest, FlatColoursAreOneGrey) {
   const std::string out = dir_ + "/out";
   ASSERT_EQ(Run("--dataset=" + kLmoRoot + " --output_dir=" + out +
@@ -153,6 +175,9 @@ TEST_F(StandInDepthAppTest, BadInputsAreNamedAndExitWithOne) {
        "flat, not 'sepia'"},
       {"plane_not_positive", lmo + out + " --plane_size_mm=0",
        "posesynth_stand_in_depth: --plane_size_mm must be positive"},
+      {"wall_distance_negative", lmo + out + " --wall_distance_mm=-1",
+       "posesynth_stand_in_depth: --wall_distance_mm must be 0 (no wall) or "
+       "positive"},
       {"models_root_without_meshes",
        lmo + out + " --models=" + dir_ + "/models_only",
        "posesynth_stand_in_depth: " + dir_ +

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "posesynth/core/error.h"
@@ -106,6 +107,35 @@ TEST(SupportPlanePose, CarriesThePlanesFrameOntoTheSupportPlane) {
     EXPECT_NEAR((r.col(2) - plane.normal).norm(), 0.0, 1e-12);
     EXPECT_NEAR((pose.translation_mm() - plane.center_mm).norm(), 0.0, 1e-12);
   }
+}
+
+TEST(BackWallPose, StandsOnThePlaneBehindTheObjectsFacingTheCamera) {
+  const Pose table = TiltedTable();
+  SupportPlane plane;
+  plane.normal = table.rotation().col(2);
+  plane.center_mm = table.translation_mm();
+  plane.offset_mm = plane.normal.dot(plane.center_mm);
+  const std::optional<Pose> wall = BackWallPose(plane, 1500.0, 4000.0);
+  ASSERT_TRUE(wall.has_value());
+  const Eigen::Matrix3d& r = wall->rotation();
+  EXPECT_NEAR((r.transpose() * r - Eigen::Matrix3d::Identity()).norm(), 0.0,
+              1e-12);
+  EXPECT_NEAR(r.determinant(), 1.0, 1e-12);
+  const Eigen::Vector3d facing = r.col(2);
+  EXPECT_NEAR(facing.dot(plane.normal), 0.0, 1e-12);
+  // The camera is in front of the wall, the objects' centre 1500 mm in
+  // front of it along its normal.
+  EXPECT_GT(facing.dot(-wall->translation_mm()), 0.0);
+  EXPECT_NEAR(facing.dot(plane.center_mm - wall->translation_mm()), 1500.0,
+              1e-9);
+  // The wall's centre is half its side above the plane: its lower edge on it.
+  EXPECT_NEAR(plane.normal.dot(wall->translation_mm()) - plane.offset_mm,
+              2000.0, 1e-9);
+  // A camera straight above the plane's centre has no wall behind.
+  SupportPlane below;
+  below.center_mm = Eigen::Vector3d(0, 0, 1000);
+  below.offset_mm = -1000.0;
+  EXPECT_FALSE(BackWallPose(below, 1500.0, 4000.0).has_value());
 }
 
 // A box on a plane seen by the Kinect model: where the plane is seen, the

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
 #include "posesynth/core/camera.h"
@@ -43,6 +44,14 @@ SupportPlane FitSupportPlane(const std::vector<Eigen::Matrix3Xd>& objects_mm);
 // onto the support plane: its z axis onto the normal, its origin onto the
 // plane's centre.
 Pose SupportPlanePose(const SupportPlane& plane);
+
+// The pose of a wall behind the objects for a square mesh of the z = 0 plane
+// of side side_mm (MakeTexturedPlane's): perpendicular to the support plane,
+// facing the camera, distance_mm behind the plane's centre as seen from the
+// camera, its lower edge on the plane. Empty when the camera looks straight
+// down on the plane (within 1 degree), where no wall behind is defined.
+std::optional<Pose> BackWallPose(const SupportPlane& plane, double distance_mm,
+                                 double side_mm);
 
 // The stand-in depth of a frame (CV_32FC1, mm, 0 = not measured): the
 // objects (and the plane, one of them as the caller places it) rendered at
