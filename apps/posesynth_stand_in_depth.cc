@@ -2,11 +2,11 @@
 // depth (such as LM-O's RGB frames) a stand-in depth image made from their
 // ground truth: the annotated models at their poses on a plane fitted under
 // them, before a wall, measured by the Kinect model (synth/stand_in_depth.h).
-// Writes a BOP dataset (the frames' colour, or the objects re-rendered over it
-// with
-// --object_colors=rendered, the stand-in depth, the ground truth, the
-// models) on which posesynth_estimate and posesynth_eval run as on any
-// other. For measurement only: what fails there fails through the colour.
+// Writes a BOP dataset (the frames' colour, the objects re-rendered over it,
+// or one grey; the stand-in depth, the ground truth, the models) on which
+// posesynth_estimate and posesynth_eval run as on any other. For measurement
+// only: the geometry is idealised, so what fails there fails through the
+// colour (docs/transfer.md).
 //
 //   posesynth_stand_in_depth --dataset=../shared/data/lmo_rgb --models=data/lmo
 //       --output_dir=/tmp/lmo_stand_in
