@@ -100,7 +100,8 @@ if(TARGET posesynth_train_tests AND TARGET app_posesynth_train_cnn)
                    app_posesynth_tune_residual)
 endif()
 if(TARGET posesynth_forest_tests AND TARGET app_posesynth_train_forest)
-  add_dependencies(posesynth_forest_tests app_posesynth_train_forest)
+  add_dependencies(posesynth_forest_tests app_posesynth_train_forest
+                   app_posesynth_stand_in_depth)
 endif()
 # The forest tests rewrite version 3 files (zlib) as the older versions.
 if(TARGET posesynth_forest_tests)
