@@ -7,7 +7,8 @@
 # (ground truth green, estimate blue); then the same with the learned CNN
 # energy of Krull et al. 2015 (the trained weights in models/, see
 # models/README.md), on the same forest and hypotheses. Sizes:
-# configs/demo.flags.
+# configs/demo.flags. Last, the shipped LM-O forest on the 3 bundled real
+# frames (their colours, a depth made from their ground truth).
 #
 #   bash scripts/demo.sh            # output in demo_out/
 #   DEMO_OUT=/tmp/demo bash scripts/demo.sh
@@ -28,26 +29,26 @@ export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 # The forest trains on cluttered tables like the test's (other seed): on
 # 640x480 scenes it segments and regresses markedly better than when trained
 # on views of each object alone (docs/forest.md).
-echo "== 1/6 generating the train split (60 cluttered tables, 8 views each)"
+echo "== 1/7 generating the train split (60 cluttered tables, 8 views each)"
 "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
   --synth_split_name=train --synth_num_scenes=60 --synth_images_per_scene=8 \
   --synth_seed=2 --synth_output_dir="${out}/data"
-echo "== 2/6 generating the occluded test split"
+echo "== 2/7 generating the occluded test split"
 "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
   --synth_output_dir="${out}/data"
-echo "== 3/6 training the forest"
+echo "== 3/7 training the forest"
 "${bin}/posesynth_train_forest" --flagfile="${flags}" \
   --forest_dataset="${out}/data" --forest_output="${out}/forest.bin"
-echo "== 4/6 estimating (energy brachmann, refinement inlier), per-object table"
+echo "== 4/7 estimating (energy brachmann, refinement inlier), per-object table"
 "${bin}/posesynth_estimate" --flagfile="${flags}" --dataset="${out}/data" \
   --split=test --forest="${out}/forest.bin" --threads="${threads}" \
   --output="${out}/results.csv" --overlays="${out}/overlays"
-echo "== 5/6 evaluating"
+echo "== 5/7 evaluating"
 # posesynth_estimate has printed percent correct per object and by occlusion
 # bin; posesynth_eval adds the BOP errors and writes the tables and plots.
 "${bin}/posesynth_eval" --dataset="${out}/data" --split=test \
   --results="${out}/results.csv" --out="${out}/eval" | tee "${out}/eval.txt"
-echo "== 6/6 the same with the learned energy (models/cnn_demo_lmo.pscnn)"
+echo "== 6/7 the same with the learned energy (models/cnn_demo_lmo.pscnn)"
 "${bin}/posesynth_estimate" --flagfile="${flags}" --dataset="${out}/data" \
   --split=test --forest="${out}/forest.bin" --threads="${threads}" \
   --energy=cnn --cnn_weights=models/cnn_demo_lmo.pscnn \
@@ -72,3 +73,15 @@ for row in "brachmann:eval" "cnn:eval_cnn" "cnn,search=brachmann:eval_cascade"; 
     "${out}/${row##*:}.txt"
 done
 echo "overlays: ${out}/overlays/ (e.g. ${out}/overlays/$(ls "${out}/overlays" | head -1))"
+echo "== 7/7 real frames: the shipped LM-O forest (models/forest_lmo_transfer.bin)"
+echo "   on the 3 bundled real LM-O frames, their colours with a depth made from"
+echo "   their ground truth (posesynth_stand_in_depth; docs/transfer.md)"
+"${bin}/posesynth_stand_in_depth" --dataset=data/lmo \
+  --output_dir="${out}/real" > "${out}/stand_in_depth.txt" 2>&1
+"${bin}/posesynth_estimate" --flagfile=configs/paper.flags \
+  --dataset="${out}/real" --split=test --forest=models/forest_lmo_transfer.bin \
+  --threads="${threads}" --output="${out}/results_real.csv" \
+  --overlays="${out}/overlays_real" > "${out}/estimate_real.txt" 2>&1
+awk '/^all instances/{printf "  %s of %s real-colour instances correct, %s %%\n", $3, $4, $5}' \
+  "${out}/estimate_real.txt"
+echo "overlays: ${out}/overlays_real/"
