@@ -70,6 +70,9 @@ DEFINE_int32(cnn_conv3, 128, "C3 kernels");
 DEFINE_int32(cnn_conv4, 256, "C4 kernels");
 DEFINE_int32(cnn_fc1, 256, "F1 neurons");
 DEFINE_int32(cnn_fc2, 256, "F2 neurons");
+DEFINE_string(cnn_global_pool, "max",
+              "how C4's maps become features: max over the image (Sec. 3.3) "
+              "or mean (posesynth's; docs/cnn_energy.md)");
 DEFINE_double(cnn_output_layer_scale, 1000.0,
               "initial last-layer weights multiplied by this (Sec. 4.2)");
 DEFINE_double(cnn_brachmann_weight, 0.0,
@@ -138,6 +141,7 @@ namespace posesynth {
 namespace {
 
 int Run() {
+  const GlobalPool global_pool = ParseGlobalPool(FLAGS_cnn_global_pool);
   if (FLAGS_cnn_train_dataset.empty() || FLAGS_cnn_val_dataset.empty() ||
       FLAGS_cnn_forest.empty() || FLAGS_cnn_output_dir.empty()) {
     throw Error(
@@ -184,6 +188,7 @@ int Run() {
   architecture.conv4 = FLAGS_cnn_conv4;
   architecture.fc1 = FLAGS_cnn_fc1;
   architecture.fc2 = FLAGS_cnn_fc2;
+  architecture.global_pool = global_pool;
   Rng init_rng = Rng(FLAGS_cnn_seed).Fork(0);
   auto network = std::make_shared<EnergyNetwork>(architecture, init_rng);
   network->ScaleOutputLayer(FLAGS_cnn_output_layer_scale);

@@ -12,6 +12,17 @@ int64_t DenseParameters(int64_t in, int64_t out) { return (in + 1) * out; }
 
 }  // namespace
 
+const char* GlobalPoolName(GlobalPool pool) {
+  return pool == GlobalPool::kMean ? "mean" : "max";
+}
+
+GlobalPool ParseGlobalPool(const std::string& name) {
+  if (name == "max") return GlobalPool::kMax;
+  if (name == "mean") return GlobalPool::kMean;
+  throw Error("global pool '" + name +
+              "' is neither 'max' (the paper's) nor 'mean'");
+}
+
 void CnnArchitecture::Validate() const {
   const int widths[] = {input_channels, conv1, conv2, conv3, conv4, fc1, fc2};
   for (int width : widths) {
@@ -49,7 +60,8 @@ std::string CnnArchitecture::ToString() const {
   std::ostringstream out;
   out << "input " << input_channels << "x" << input_size_px << "x"
       << input_size_px << ", conv " << conv1 << "-" << conv2 << "-pool-"
-      << conv3 << "-" << conv4 << "-maxpool, fc " << fc1 << "-" << fc2 << "-1";
+      << conv3 << "-" << conv4 << "-" << GlobalPoolName(global_pool)
+      << "pool, fc " << fc1 << "-" << fc2 << "-1";
   return out.str();
 }
 
@@ -57,7 +69,8 @@ bool CnnArchitecture::operator==(const CnnArchitecture& other) const {
   return input_channels == other.input_channels &&
          input_size_px == other.input_size_px && conv1 == other.conv1 &&
          conv2 == other.conv2 && conv3 == other.conv3 && conv4 == other.conv4 &&
-         fc1 == other.fc1 && fc2 == other.fc2;
+         fc1 == other.fc1 && fc2 == other.fc2 &&
+         global_pool == other.global_pool;
 }
 
 }  // namespace posesynth

@@ -17,9 +17,10 @@ namespace {
 
 constexpr char kMagic[8] = {'P', 'S', 'C', 'N', 'N', 'W', 'T', 'S'};
 constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
-constexpr uint32_t kVersion = 3;
+constexpr uint32_t kVersion = 4;
 constexpr uint32_t kFirstVersionWithEncoding = 2;
 constexpr uint32_t kFirstVersionWithBrachmannWeight = 3;
+constexpr uint32_t kFirstVersionWithGlobalPool = 4;
 constexpr uint32_t kMaxConfigBytes = 1u << 20;
 
 template <typename T>
@@ -77,6 +78,7 @@ void WriteWeights(std::ostream& out, const WeightsBlock& block) {
   }
   Put(out, block.header.input_encoding.depth_clip_diameters);
   Put(out, block.header.brachmann_weight);
+  Put(out, static_cast<uint32_t>(a.global_pool));
   Put(out, block.header.seed);
   Put(out, static_cast<uint32_t>(block.header.training_config.size()));
   out.write(block.header.training_config.data(),
@@ -125,6 +127,14 @@ WeightsBlock ReadWeights(std::istream& in, const std::string& name) {
     } catch (const Error& error) {
       throw Error(name + ": " + error.what());
     }
+  }
+  if (version >= kFirstVersionWithGlobalPool) {
+    const uint32_t pool = Get<uint32_t>(in, name, "global pool");
+    if (pool > static_cast<uint32_t>(GlobalPool::kMean)) {
+      throw Error(name + ": global pool " + std::to_string(pool) +
+                  " is neither 0 (max) nor 1 (mean)");
+    }
+    a.global_pool = static_cast<GlobalPool>(pool);
   }
   block.header.seed = Get<uint64_t>(in, name, "seed");
   const uint32_t config_bytes = Get<uint32_t>(in, name, "config length");

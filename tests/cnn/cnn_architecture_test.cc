@@ -49,5 +49,30 @@ TEST(CnnArchitectureTest, RefusesWidthsBeyondTheMaximum) {
   EXPECT_THROW(a.Validate(), Error);
 }
 
+// The global pool is the paper's max unless asked, is part of the
+// architecture's identity and of its description, and parses from its name.
+TEST(CnnArchitectureTest, GlobalPoolIsMaxByDefaultAndParsesByName) {
+  CnnArchitecture max_pool;
+  EXPECT_EQ(max_pool.global_pool, GlobalPool::kMax);
+  CnnArchitecture mean_pool;
+  mean_pool.global_pool = ParseGlobalPool("mean");
+  EXPECT_EQ(mean_pool.global_pool, GlobalPool::kMean);
+  EXPECT_EQ(ParseGlobalPool("max"), GlobalPool::kMax);
+  EXPECT_NE(max_pool, mean_pool);
+  EXPECT_EQ(mean_pool.NumParameters(), max_pool.NumParameters());
+  EXPECT_NE(max_pool.ToString().find("-256-maxpool,"), std::string::npos)
+      << max_pool.ToString();
+  EXPECT_NE(mean_pool.ToString().find("-256-meanpool,"), std::string::npos)
+      << mean_pool.ToString();
+  try {
+    ParseGlobalPool("average");
+    ADD_FAILURE() << "'average' parsed";
+  } catch (const Error& error) {
+    EXPECT_EQ(std::string(error.what()),
+              "global pool 'average' is neither 'max' (the paper's) nor "
+              "'mean'");
+  }
+}
+
 }  // namespace
 }  // namespace posesynth

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <numeric>
 
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
@@ -17,8 +18,9 @@
 namespace posesynth {
 namespace {
 
-CnnArchitecture TinyArchitecture() {
+CnnArchitecture TinyArchitecture(GlobalPool pool = GlobalPool::kMax) {
   CnnArchitecture a;
+  a.global_pool = pool;
   a.input_channels = 6;
   a.input_size_px = 16;
   a.conv1 = 3;
@@ -71,8 +73,12 @@ class ReferenceNetwork {
     y = Conv(y, side, a_.conv3);
     y = Conv(y, side, a_.conv4);
     std::vector<double> h;
-    for (const auto& channel : y)
-      h.push_back(*std::max_element(channel.begin(), channel.end()));
+    for (const auto& channel : y) {
+      h.push_back(a_.global_pool == GlobalPool::kMax
+                      ? *std::max_element(channel.begin(), channel.end())
+                      : std::accumulate(channel.begin(), channel.end(), 0.0) /
+                            channel.size());
+    }
     h = Dense(h, a_.fc1, true);
     h = Dense(h, a_.fc2, true);
     return Dense(h, 1, false)[0];
@@ -122,6 +128,11 @@ class ReferenceNetwork {
   size_t offset_ = 0;
 };
 
+void ExpectForwardMatchesReference(const CnnArchitecture& a);
+void ExpectGradientEqualsFiniteDifferences(const CnnArchitecture& a);
+void ExpectForwardEqualsGradientPass(const CnnArchitecture& a);
+void ExpectMeanPoolBFloat16NearReference();
+
 class EnergyNetworkTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
@@ -136,8 +147,27 @@ TEST_F(EnergyNetworkTest, ParameterCountMatchesArchitectureFormula) {
 }
 
 TEST_F(EnergyNetworkTest, ForwardMatchesPlainLoopReferenceOfThePaperLayers) {
+  for (GlobalPool pool : {GlobalPool::kMax, GlobalPool::kMean}) {
+    SCOPED_TRACE(GlobalPoolName(pool));
+    ExpectForwardMatchesReference(TinyArchitecture(pool));
+  }
+}
+
+// The mean and the max of C4's maps are different features: the same
+// weights give other energies.
+TEST_F(EnergyNetworkTest, MeanAndMaxPoolGiveDifferentEnergies) {
+  Rng rng(24);
+  EnergyNetwork max_pool(TinyArchitecture(GlobalPool::kMax), rng);
+  EnergyNetwork mean_pool(TinyArchitecture(GlobalPool::kMean), rng);
+  mean_pool.SetParameters(max_pool.Parameters());
+  const CnnInput input = RandomInput(TinyArchitecture(), 2, rng);
+  const std::vector<double> e_max = max_pool.Forward(input);
+  const std::vector<double> e_mean = mean_pool.Forward(input);
+  for (int k = 0; k < 2; ++k) EXPECT_GT(std::abs(e_max[k] - e_mean[k]), 1e-4);
+}
+
+void ExpectForwardMatchesReference(const CnnArchitecture& a) {
   Rng rng(2);
-  const CnnArchitecture a = TinyArchitecture();
   EnergyNetwork network(a, rng);
   // Bigger weights so that the tanh and max non-linearities matter.
   std::vector<float> p = network.Parameters();
@@ -189,8 +219,14 @@ double WeightedEnergy(const EnergyNetwork& network, const CnnInput& input,
 }
 
 TEST_F(EnergyNetworkTest, GradientOfWeightedBatchEqualsFiniteDifferences) {
+  for (GlobalPool pool : {GlobalPool::kMax, GlobalPool::kMean}) {
+    SCOPED_TRACE(GlobalPoolName(pool));
+    ExpectGradientEqualsFiniteDifferences(TinyArchitecture(pool));
+  }
+}
+
+void ExpectGradientEqualsFiniteDifferences(const CnnArchitecture& a) {
   Rng rng(5);
-  const CnnArchitecture a = TinyArchitecture();
   EnergyNetwork network(a, rng, /*max_batch=*/2);
   std::vector<float> p = network.Parameters();
   for (float& v : p) v *= 2.0f;
@@ -354,11 +390,18 @@ TEST_F(EnergyNetworkTest, GradientPassReportsTheSaturationOfItsForward) {
                           [](double s) { return s > 0.0 && s < 1.0; }));
 }
 
-// Forward pools C2 and C4 before their tanh; the gradient pass that reports
-// the saturation keeps the whole tanh maps and pools after: the same energies.
+// Forward pools C2 (and C4's max) before their tanh; the gradient pass that
+// reports the saturation keeps the whole tanh maps and pools after: the same
+// energies.
 TEST_F(EnergyNetworkTest, PoolingBeforeTanhGivesTheEnergiesOfPoolingAfter) {
+  for (GlobalPool pool : {GlobalPool::kMax, GlobalPool::kMean}) {
+    SCOPED_TRACE(GlobalPoolName(pool));
+    ExpectForwardEqualsGradientPass(TinyArchitecture(pool));
+  }
+}
+
+void ExpectForwardEqualsGradientPass(const CnnArchitecture& a) {
   Rng rng(23);
-  const CnnArchitecture a = TinyArchitecture();
   EnergyNetwork network(a, rng);
   std::vector<float> p = network.Parameters();
   for (float& v : p) v *= 3.0f;  // so that the maxima and the tanh matter
@@ -392,7 +435,7 @@ TEST_F(EnergyNetworkTest, ScaleOutputLayerScalesTheEnergy) {
 
 TEST_F(EnergyNetworkTest, SaveLoadRoundTripGivesBitIdenticalOutputs) {
   Rng rng(8);
-  const CnnArchitecture a = TinyArchitecture();
+  const CnnArchitecture a = TinyArchitecture(GlobalPool::kMean);
   EnergyNetwork network(a, rng);
   network.SetHeader("--gamma0=10 --lambda=0.5", 1234);
   network.SetInputEncoding(CnnInputEncoding{1.5});
@@ -400,6 +443,7 @@ TEST_F(EnergyNetworkTest, SaveLoadRoundTripGivesBitIdenticalOutputs) {
   network.Save(path);
   const EnergyNetwork loaded = EnergyNetwork::Load(path);
   EXPECT_EQ(loaded.architecture(), a);
+  EXPECT_EQ(loaded.architecture().global_pool, GlobalPool::kMean);
   EXPECT_EQ(loaded.header().training_config, "--gamma0=10 --lambda=0.5");
   EXPECT_EQ(loaded.header().seed, 1234u);
   EXPECT_EQ(loaded.header().input_encoding.depth_clip_diameters, 1.5);
@@ -439,9 +483,10 @@ TEST_F(EnergyNetworkTest, VersionOneFilesLoadWithMillimetreDepth) {
   const std::string path = TempPath("v2.pscnn");
   network.Save(path);
   // Version 1: the same bytes without the encoding's and the Brachmann
-  // weight's doubles after the eight architecture fields (offset 12 + 32).
+  // weight's doubles and the global pool after the eight architecture fields
+  // (offset 12 + 32).
   std::vector<char> bytes = ReadBytes(path);
-  bytes.erase(bytes.begin() + 44, bytes.begin() + 60);
+  bytes.erase(bytes.begin() + 44, bytes.begin() + 64);
   bytes[8] = 1;
   WriteBytes(path, bytes);
   const EnergyNetwork loaded = EnergyNetwork::Load(path);
@@ -458,9 +503,10 @@ TEST_F(EnergyNetworkTest, VersionTwoFilesLoadAsThePapersEnergy) {
   const std::string path = TempPath("v3.pscnn");
   network.Save(path);
   EXPECT_EQ(EnergyNetwork::Load(path).header().brachmann_weight, 40.0);
-  // Version 2: no Brachmann weight after the encoding (offset 52).
+  // Version 2: no Brachmann weight after the encoding (offset 52) and no
+  // global pool after it.
   std::vector<char> bytes = ReadBytes(path);
-  bytes.erase(bytes.begin() + 52, bytes.begin() + 60);
+  bytes.erase(bytes.begin() + 52, bytes.begin() + 64);
   bytes[8] = 2;
   WriteBytes(path, bytes);
   const EnergyNetwork loaded = EnergyNetwork::Load(path);
@@ -472,6 +518,25 @@ TEST_F(EnergyNetworkTest, VersionTwoFilesLoadAsThePapersEnergy) {
   EXPECT_THROW(
       network.SetBrachmannWeight(std::numeric_limits<double>::infinity()),
       Error);
+}
+
+TEST_F(EnergyNetworkTest, VersionThreeFilesLoadWithThePapersMaxPool) {
+  Rng rng(25);
+  const CnnArchitecture a = TinyArchitecture(GlobalPool::kMean);
+  EnergyNetwork network(a, rng);
+  network.SetBrachmannWeight(30.0);
+  const std::string path = TempPath("v4.pscnn");
+  network.Save(path);
+  // Version 3: no global pool after the Brachmann weight (offset 60).
+  std::vector<char> bytes = ReadBytes(path);
+  bytes.erase(bytes.begin() + 60, bytes.begin() + 64);
+  bytes[8] = 3;
+  WriteBytes(path, bytes);
+  const EnergyNetwork loaded = EnergyNetwork::Load(path);
+  EXPECT_EQ(loaded.architecture().global_pool, GlobalPool::kMax);
+  EXPECT_EQ(loaded.header().brachmann_weight, 30.0);
+  EXPECT_EQ(loaded.Parameters(), network.Parameters());
+  std::remove(path.c_str());
 }
 
 TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
@@ -511,6 +576,12 @@ TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
   std::memcpy(negative_alpha.data() + 52, &alpha, sizeof(alpha));
   WriteBytes(bad, negative_alpha);
   ExpectLoadFailsNamingFile(bad, "brachmann_weight");
+
+  std::vector<char> unknown_pool = bytes;
+  const uint32_t pool = 2;
+  std::memcpy(unknown_pool.data() + 60, &pool, sizeof(pool));
+  WriteBytes(bad, unknown_pool);
+  ExpectLoadFailsNamingFile(bad, "global pool 2 is neither 0 (max) nor 1");
 
   // Truncated inside the header, inside the parameters and before the end.
   for (size_t keep : {size_t{20}, bytes.size() / 2, bytes.size() - 2}) {
@@ -583,6 +654,26 @@ TEST_F(EnergyNetworkTest, BFloat16ForwardFollowsTheWeightsOrIsRefused) {
   same.SetParameters(network.Parameters());
   EXPECT_EQ(network.Forward(input), same.Forward(input));
   EXPECT_NE(network.Forward(input), changed);
+  ExpectMeanPoolBFloat16NearReference();
+}
+
+// Called where the CPU has AVX512-BF16.
+void ExpectMeanPoolBFloat16NearReference() {
+  Rng rng(26);
+  const CnnArchitecture a = TinyArchitecture(GlobalPool::kMean);
+  EnergyNetwork network(a, rng);
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= 3.0f;
+  network.SetParameters(p);
+  network.SetForwardPrecision(CnnPrecision::kBFloat16);
+  const CnnInput input = RandomInput(a, 4, rng);
+  const std::vector<double> energies = network.Forward(input);
+  ReferenceNetwork reference(a, p);
+  for (int k = 0; k < input.batch; ++k) {
+    const double e = reference.Energy(input, k);
+    EXPECT_NEAR(energies[k], e, 0.02 * (0.1 + std::abs(e)))
+        << "mean pool " << k;
+  }
 }
 
 TEST_F(EnergyNetworkTest, TorchErrorsLeaveAsPosesynthErrors) {

@@ -208,6 +208,19 @@ TEST_F(TrainCnnAppTest, MissingForestIsNamedAndExitsWithOne) {
   EXPECT_NE(ReadText(log).find(missing), std::string::npos) << ReadText(log);
 }
 
+TEST_F(TrainCnnAppTest, UnknownGlobalPoolIsNamedAndExitsWithOne) {
+  const std::string log = *dir_ + "/unknown_pool_log.txt";
+  EXPECT_EQ(
+      RunApp(Flags(1, *dir_ + "/unused_pool") + " --cnn_global_pool=average",
+             log),
+      1);
+  testing::RecordLoggedError(log, "error_message_1");
+  EXPECT_NE(ReadText(log).find("posesynth_train_cnn: global pool 'average' is "
+                               "neither 'max' (the paper's) nor 'mean'"),
+            std::string::npos)
+      << ReadText(log);
+}
+
 // A checkpoint written by a network of other widths is named with both
 // architectures, not loaded into this one.
 TEST_F(TrainCnnAppTest, CheckpointOfAnotherArchitectureIsNamedAndExitsWithOne) {
@@ -220,6 +233,19 @@ TEST_F(TrainCnnAppTest, CheckpointOfAnotherArchitectureIsNamedAndExitsWithOne) {
                                "/checkpoint.pstrain: checkpoint of "
                                "architecture "),
             std::string::npos)
+      << ReadText(log);
+}
+
+// Nor one of the other global pool: the same widths, other features.
+TEST_F(TrainCnnAppTest, CheckpointOfTheOtherGlobalPoolIsNamedAndExitsWithOne) {
+  const std::string run = *dir_ + "/other_pool";
+  const std::string log = *dir_ + "/other_pool_log.txt";
+  ASSERT_EQ(RunApp(Flags(1, run), log), 0) << ReadText(log);
+  EXPECT_EQ(RunApp(Flags(2, run) + " --cnn_global_pool=mean", log), 1);
+  EXPECT_NE(ReadText(log).find("-maxpool, fc 32-32-1, the network is"),
+            std::string::npos)
+      << ReadText(log);
+  EXPECT_NE(ReadText(log).find("-meanpool, fc"), std::string::npos)
       << ReadText(log);
 }
 

@@ -45,18 +45,20 @@ struct WeightsHeader {
 };
 
 // The energy network's weights on disk (little-endian binary):
-//   "PSCNNWTS" (8 bytes), uint32 version (3),
+//   "PSCNNWTS" (8 bytes), uint32 version (4),
 //   int32 x 8: input_channels input_size_px conv1 conv2 conv3 conv4 fc1 fc2,
 //   double depth_clip_diameters (the input encoding; absent in version 1,
 //   whose files load with the paper's millimetres),
 //   double brachmann_weight (absent before version 3: 0, the paper's),
+//   uint32 architecture.global_pool (absent before version 4: 0, the
+//   paper's max),
 //   uint64 seed, uint32 n + n bytes of training_config,
 //   uint64 count (= architecture.NumParameters()), count float32 values in
 //   EnergyNetwork::Parameters() order, "PSEND" (5 bytes).
 // Reading refuses, with a posesynth::Error naming `name` and the problem,
 // a wrong magic or version, an invalid architecture or input encoding, a
-// negative or non-finite brachmann_weight, a count that does not match the
-// architecture, a truncated block and a missing end mark.
+// negative or non-finite brachmann_weight, an unknown global pool, a count that
+// does not match the architecture, a truncated block and a missing end mark.
 struct WeightsBlock {
   WeightsHeader header;
   std::vector<float> parameters;
