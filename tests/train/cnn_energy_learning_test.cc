@@ -100,6 +100,7 @@ struct LearningSetup {
   double depth_clip_diameters;
   StepRule step_rule;
   double rate_scale;
+  GlobalPool global_pool = GlobalPool::kMax;
 };
 
 struct Learning {
@@ -128,6 +129,7 @@ Learning TrainAndRank(const LearningSetup& setup) {
   architecture.conv4 = 16;
   architecture.fc1 = 16;
   architecture.fc2 = 16;
+  architecture.global_pool = setup.global_pool;
   Rng init(3);
   auto network = std::make_shared<EnergyNetwork>(architecture, init);
   network->ScaleOutputLayer(1000.0);  // Sec. 4.2
@@ -185,6 +187,14 @@ class CnnEnergyLearningTest : public ::testing::Test {
 
 TEST_F(CnnEnergyLearningTest, PosesynthSetupRanksHeldOutTruthBelowWrongPoses) {
   EXPECT_TRUE(TrainAndRank({1.0, StepRule::kLayerNormalized, 1e-3}).learned());
+}
+
+// posesynth's mean over C4's maps (docs/cnn_energy.md, "The global pool")
+// at its rate learns too.
+TEST_F(CnnEnergyLearningTest, MeanPoolRanksHeldOutTruthBelowWrongPoses) {
+  EXPECT_TRUE(
+      TrainAndRank({1.0, StepRule::kLayerNormalized, 3e-3, GlobalPool::kMean})
+          .learned());
 }
 
 // The negative control: the paper's inputs in millimetres saturate C1 (its
