@@ -240,7 +240,8 @@ TEST_F(TrainCnnAppTest, CheckpointOfAnotherArchitectureIsNamedAndExitsWithOne) {
 TEST_F(TrainCnnAppTest, CheckpointOfTheOtherGlobalPoolIsNamedAndExitsWithOne) {
   const std::string run = *dir_ + "/other_pool";
   const std::string log = *dir_ + "/other_pool_log.txt";
-  ASSERT_EQ(RunApp(Flags(1, run), log), 0) << ReadText(log);
+  ASSERT_EQ(RunApp(Flags(1, run) + " --cnn_global_pool=max", log), 0)
+      << ReadText(log);
   EXPECT_EQ(RunApp(Flags(2, run) + " --cnn_global_pool=mean", log), 1);
   EXPECT_NE(ReadText(log).find("-maxpool, fc 32-32-1, the network is"),
             std::string::npos)
