@@ -108,7 +108,7 @@ struct EnergyNetwork::Impl {
     h = torch::tanh(
         torch::max_pool2d(torch::conv2d(h, b[0], b[1]), {2, 2}, {2, 2}));
     h = torch::tanh(torch::conv2d(h, b[2], b[3]));
-    h = GlobalPool(torch::conv2d(h, b[4], b[5]), /*tanh_done=*/false);
+    h = PoolOverImage(torch::conv2d(h, b[4], b[5]), /*tanh_done=*/false);
     return Head(h.to(torch::kFloat32), nullptr);
   }
 
@@ -129,8 +129,8 @@ struct EnergyNetwork::Impl {
   // C4's tanh maps where tanh_done. tanh is increasing, so max_p tanh(c_p) =
   // tanh(max_p c_p): the max-pool takes tanh of the conv4 maxima only; the
   // mean-pool needs every tanh first.
-  torch::Tensor GlobalPool(torch::Tensor c, bool tanh_done) const {
-    if (architecture.global_pool == posesynth::GlobalPool::kMax) {
+  torch::Tensor PoolOverImage(torch::Tensor c, bool tanh_done) const {
+    if (architecture.global_pool == GlobalPool::kMax) {
       torch::Tensor m = torch::amax(c, {2, 3});
       return tanh_done ? m : Tanh(m);
     }
@@ -139,7 +139,7 @@ struct EnergyNetwork::Impl {
 
   // C1..C4 and the pools: n x C x S x S -> n x conv4 (float32). Without
   // `hidden` (which holds the whole tanh maps) C2 pools first and takes tanh
-  // of a quarter of its outputs (max and tanh commute, as in GlobalPool).
+  // of a quarter of its outputs (max and tanh commute, as in PoolOverImage).
   torch::Tensor Convolutions(const torch::Tensor& x,
                              std::vector<torch::Tensor>* hidden) const {
     const auto& p = parameters;
@@ -147,7 +147,7 @@ struct EnergyNetwork::Impl {
       torch::Tensor h = Tanh(torch::conv2d(x, p[0], p[1]));
       h = Tanh(torch::max_pool2d(torch::conv2d(h, p[2], p[3]), {2, 2}, {2, 2}));
       h = Tanh(torch::conv2d(h, p[4], p[5]));
-      return GlobalPool(torch::conv2d(h, p[6], p[7]), /*tanh_done=*/false);
+      return PoolOverImage(torch::conv2d(h, p[6], p[7]), /*tanh_done=*/false);
     }
     auto keep = [hidden](const torch::Tensor& h) {
       hidden->push_back(h);
@@ -158,7 +158,7 @@ struct EnergyNetwork::Impl {
     h = torch::max_pool2d(h, {2, 2}, {2, 2});
     h = keep(torch::tanh(torch::conv2d(h, p[4], p[5])));
     h = keep(torch::tanh(torch::conv2d(h, p[6], p[7])));
-    return GlobalPool(h, /*tanh_done=*/true);  // over the remaining image
+    return PoolOverImage(h, /*tanh_done=*/true);  // over the remaining image
   }
 
   // F1..F3 (float32): n x conv4 -> n energies.
