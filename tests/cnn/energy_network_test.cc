@@ -128,11 +128,6 @@ class ReferenceNetwork {
   size_t offset_ = 0;
 };
 
-void ExpectForwardMatchesReference(const CnnArchitecture& a);
-void ExpectGradientEqualsFiniteDifferences(const CnnArchitecture& a);
-void ExpectForwardEqualsGradientPass(const CnnArchitecture& a);
-void ExpectMeanPoolBFloat16NearReference();
-
 class EnergyNetworkTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
@@ -144,6 +139,23 @@ TEST_F(EnergyNetworkTest, ParameterCountMatchesArchitectureFormula) {
   EXPECT_EQ(EnergyNetwork(paper, rng).num_parameters(), 729217);
   EXPECT_EQ(EnergyNetwork(TinyArchitecture(), rng).num_parameters(),
             TinyArchitecture().NumParameters());
+}
+
+void ExpectForwardMatchesReference(const CnnArchitecture& a) {
+  Rng rng(2);
+  EnergyNetwork network(a, rng);
+  // Bigger weights so that the tanh and max non-linearities matter.
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= 3.0f;
+  network.SetParameters(p);
+  const CnnInput input = RandomInput(a, 3, rng);
+  const std::vector<double> energies = network.Forward(input);
+  ASSERT_EQ(energies.size(), 3u);
+  ReferenceNetwork reference(a, p);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(energies[k], reference.Energy(input, k), 1e-4) << k;
+  }
+  EXPECT_NE(energies[0], energies[1]);
 }
 
 TEST_F(EnergyNetworkTest, ForwardMatchesPlainLoopReferenceOfThePaperLayers) {
@@ -164,23 +176,6 @@ TEST_F(EnergyNetworkTest, MeanAndMaxPoolGiveDifferentEnergies) {
   const std::vector<double> e_max = max_pool.Forward(input);
   const std::vector<double> e_mean = mean_pool.Forward(input);
   for (int k = 0; k < 2; ++k) EXPECT_GT(std::abs(e_max[k] - e_mean[k]), 1e-4);
-}
-
-void ExpectForwardMatchesReference(const CnnArchitecture& a) {
-  Rng rng(2);
-  EnergyNetwork network(a, rng);
-  // Bigger weights so that the tanh and max non-linearities matter.
-  std::vector<float> p = network.Parameters();
-  for (float& v : p) v *= 3.0f;
-  network.SetParameters(p);
-  const CnnInput input = RandomInput(a, 3, rng);
-  const std::vector<double> energies = network.Forward(input);
-  ASSERT_EQ(energies.size(), 3u);
-  ReferenceNetwork reference(a, p);
-  for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(energies[k], reference.Energy(input, k), 1e-4) << k;
-  }
-  EXPECT_NE(energies[0], energies[1]);
 }
 
 TEST_F(EnergyNetworkTest, BatchedEqualsSingleEvaluationAndSplitting) {
@@ -218,13 +213,6 @@ double WeightedEnergy(const EnergyNetwork& network, const CnnInput& input,
   return sum;
 }
 
-TEST_F(EnergyNetworkTest, GradientOfWeightedBatchEqualsFiniteDifferences) {
-  for (GlobalPool pool : {GlobalPool::kMax, GlobalPool::kMean}) {
-    SCOPED_TRACE(GlobalPoolName(pool));
-    ExpectGradientEqualsFiniteDifferences(TinyArchitecture(pool));
-  }
-}
-
 void ExpectGradientEqualsFiniteDifferences(const CnnArchitecture& a) {
   Rng rng(5);
   EnergyNetwork network(a, rng, /*max_batch=*/2);
@@ -257,6 +245,13 @@ void ExpectGradientEqualsFiniteDifferences(const CnnArchitecture& a) {
     ++checked;
   }
   EXPECT_GT(checked, 20);
+}
+
+TEST_F(EnergyNetworkTest, GradientOfWeightedBatchEqualsFiniteDifferences) {
+  for (GlobalPool pool : {GlobalPool::kMax, GlobalPool::kMean}) {
+    SCOPED_TRACE(GlobalPoolName(pool));
+    ExpectGradientEqualsFiniteDifferences(TinyArchitecture(pool));
+  }
 }
 
 TEST_F(EnergyNetworkTest, GradientAccumulatesAndSgdStepDescends) {
@@ -393,13 +388,6 @@ TEST_F(EnergyNetworkTest, GradientPassReportsTheSaturationOfItsForward) {
 // Forward pools C2 (and C4's max) before their tanh; the gradient pass that
 // reports the saturation keeps the whole tanh maps and pools after: the same
 // energies.
-TEST_F(EnergyNetworkTest, PoolingBeforeTanhGivesTheEnergiesOfPoolingAfter) {
-  for (GlobalPool pool : {GlobalPool::kMax, GlobalPool::kMean}) {
-    SCOPED_TRACE(GlobalPoolName(pool));
-    ExpectForwardEqualsGradientPass(TinyArchitecture(pool));
-  }
-}
-
 void ExpectForwardEqualsGradientPass(const CnnArchitecture& a) {
   Rng rng(23);
   EnergyNetwork network(a, rng);
@@ -418,6 +406,13 @@ void ExpectForwardEqualsGradientPass(const CnnArchitecture& a) {
         << k;
   }
   EXPECT_NE(pooled_first[0], pooled_first[1]);
+}
+
+TEST_F(EnergyNetworkTest, PoolingBeforeTanhGivesTheEnergiesOfPoolingAfter) {
+  for (GlobalPool pool : {GlobalPool::kMax, GlobalPool::kMean}) {
+    SCOPED_TRACE(GlobalPoolName(pool));
+    ExpectForwardEqualsGradientPass(TinyArchitecture(pool));
+  }
 }
 
 TEST_F(EnergyNetworkTest, ScaleOutputLayerScalesTheEnergy) {
@@ -475,24 +470,32 @@ void ExpectLoadFailsNamingFile(const std::string& path,
   }
 }
 
+// Saves `network`, then rewrites the file as format `version` by removing
+// the header bytes [first_removed, 64) that later versions added (the
+// encoding's double at 44, the Brachmann weight's at 52, the global pool's
+// uint32 at 60; the eight architecture fields end at 12 + 32), and loads it.
+EnergyNetwork LoadAsOlderVersion(const EnergyNetwork& network,
+                                 const std::string& path, char version,
+                                 int first_removed) {
+  network.Save(path);
+  std::vector<char> bytes = ReadBytes(path);
+  bytes.erase(bytes.begin() + first_removed, bytes.begin() + 64);
+  bytes[8] = version;
+  WriteBytes(path, bytes);
+  EnergyNetwork loaded = EnergyNetwork::Load(path);
+  std::remove(path.c_str());
+  return loaded;
+}
+
 TEST_F(EnergyNetworkTest, VersionOneFilesLoadWithMillimetreDepth) {
   Rng rng(18);
   const CnnArchitecture a = TinyArchitecture();
   EnergyNetwork network(a, rng);
   network.SetInputEncoding(CnnInputEncoding{1.0});
-  const std::string path = TempPath("v2.pscnn");
-  network.Save(path);
-  // Version 1: the same bytes without the encoding's and the Brachmann
-  // weight's doubles and the global pool after the eight architecture fields
-  // (offset 12 + 32).
-  std::vector<char> bytes = ReadBytes(path);
-  bytes.erase(bytes.begin() + 44, bytes.begin() + 64);
-  bytes[8] = 1;
-  WriteBytes(path, bytes);
-  const EnergyNetwork loaded = EnergyNetwork::Load(path);
+  const EnergyNetwork loaded =
+      LoadAsOlderVersion(network, TempPath("v1.pscnn"), 1, 44);
   EXPECT_TRUE(loaded.header().input_encoding.depth_in_millimetres());
   EXPECT_EQ(loaded.Parameters(), network.Parameters());
-  std::remove(path.c_str());
 }
 
 TEST_F(EnergyNetworkTest, VersionTwoFilesLoadAsThePapersEnergy) {
@@ -500,16 +503,11 @@ TEST_F(EnergyNetworkTest, VersionTwoFilesLoadAsThePapersEnergy) {
   EnergyNetwork network(TinyArchitecture(), rng);
   network.SetInputEncoding(CnnInputEncoding{1.0});
   network.SetBrachmannWeight(40.0);
-  const std::string path = TempPath("v3.pscnn");
+  const std::string path = TempPath("v4_alpha.pscnn");
   network.Save(path);
   EXPECT_EQ(EnergyNetwork::Load(path).header().brachmann_weight, 40.0);
-  // Version 2: no Brachmann weight after the encoding (offset 52) and no
-  // global pool after it.
-  std::vector<char> bytes = ReadBytes(path);
-  bytes.erase(bytes.begin() + 52, bytes.begin() + 64);
-  bytes[8] = 2;
-  WriteBytes(path, bytes);
-  const EnergyNetwork loaded = EnergyNetwork::Load(path);
+  const EnergyNetwork loaded =
+      LoadAsOlderVersion(network, TempPath("v2.pscnn"), 2, 52);
   EXPECT_EQ(loaded.header().brachmann_weight, 0.0);
   EXPECT_EQ(loaded.header().input_encoding.depth_clip_diameters, 1.0);
   EXPECT_EQ(loaded.Parameters(), network.Parameters());
@@ -525,18 +523,11 @@ TEST_F(EnergyNetworkTest, VersionThreeFilesLoadWithThePapersMaxPool) {
   const CnnArchitecture a = TinyArchitecture(GlobalPool::kMean);
   EnergyNetwork network(a, rng);
   network.SetBrachmannWeight(30.0);
-  const std::string path = TempPath("v4.pscnn");
-  network.Save(path);
-  // Version 3: no global pool after the Brachmann weight (offset 60).
-  std::vector<char> bytes = ReadBytes(path);
-  bytes.erase(bytes.begin() + 60, bytes.begin() + 64);
-  bytes[8] = 3;
-  WriteBytes(path, bytes);
-  const EnergyNetwork loaded = EnergyNetwork::Load(path);
+  const EnergyNetwork loaded =
+      LoadAsOlderVersion(network, TempPath("v3.pscnn"), 3, 60);
   EXPECT_EQ(loaded.architecture().global_pool, GlobalPool::kMax);
   EXPECT_EQ(loaded.header().brachmann_weight, 30.0);
   EXPECT_EQ(loaded.Parameters(), network.Parameters());
-  std::remove(path.c_str());
 }
 
 TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {
@@ -607,6 +598,25 @@ TEST_F(EnergyNetworkTest, Float32IsTheDefaultPrecision) {
             CnnPrecision::kFloat32);
 }
 
+// Called where the CPU has AVX512-BF16.
+void ExpectMeanPoolBFloat16NearReference() {
+  Rng rng(26);
+  const CnnArchitecture a = TinyArchitecture(GlobalPool::kMean);
+  EnergyNetwork network(a, rng);
+  std::vector<float> p = network.Parameters();
+  for (float& v : p) v *= 3.0f;
+  network.SetParameters(p);
+  network.SetForwardPrecision(CnnPrecision::kBFloat16);
+  const CnnInput input = RandomInput(a, 4, rng);
+  const std::vector<double> energies = network.Forward(input);
+  ReferenceNetwork reference(a, p);
+  for (int k = 0; k < input.batch; ++k) {
+    const double e = reference.Energy(input, k);
+    EXPECT_NEAR(energies[k], e, 0.02 * (0.1 + std::abs(e)))
+        << "mean pool " << k;
+  }
+}
+
 // Where the CPU has AVX512-BF16: Forward in bfloat16 stays near the
 // plain-loop reference, follows every change of the weights, and float32
 // comes back bit for bit. Elsewhere the option is refused.
@@ -655,25 +665,6 @@ TEST_F(EnergyNetworkTest, BFloat16ForwardFollowsTheWeightsOrIsRefused) {
   EXPECT_EQ(network.Forward(input), same.Forward(input));
   EXPECT_NE(network.Forward(input), changed);
   ExpectMeanPoolBFloat16NearReference();
-}
-
-// Called where the CPU has AVX512-BF16.
-void ExpectMeanPoolBFloat16NearReference() {
-  Rng rng(26);
-  const CnnArchitecture a = TinyArchitecture(GlobalPool::kMean);
-  EnergyNetwork network(a, rng);
-  std::vector<float> p = network.Parameters();
-  for (float& v : p) v *= 3.0f;
-  network.SetParameters(p);
-  network.SetForwardPrecision(CnnPrecision::kBFloat16);
-  const CnnInput input = RandomInput(a, 4, rng);
-  const std::vector<double> energies = network.Forward(input);
-  ReferenceNetwork reference(a, p);
-  for (int k = 0; k < input.batch; ++k) {
-    const double e = reference.Energy(input, k);
-    EXPECT_NEAR(energies[k], e, 0.02 * (0.1 + std::abs(e)))
-        << "mean pool " << k;
-  }
 }
 
 TEST_F(EnergyNetworkTest, TorchErrorsLeaveAsPosesynthErrors) {
