@@ -87,7 +87,9 @@ DEFINE_int32(energy_max_triangles,
              posesynth::flag_defaults::kBrachmann.max_triangles,
              "meshes rendered inside energies are decimated to this");
 DEFINE_string(cnn_weights, "",
-              "energy cnn: weights file written by posesynth_train_cnn");
+              "energy cnn: weights file written by posesynth_train_cnn; "
+              "several, comma-separated: the mean of their energies "
+              "(posesynth's ensemble, MeanEnergy)");
 DEFINE_string(cnn_precision, "fp32",
               "energy cnn of posesynth_estimate and posesynth_ablate: "
               "arithmetic of the network, fp32 or bf16 (the convolutions "

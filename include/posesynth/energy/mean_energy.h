@@ -1,0 +1,38 @@
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "posesynth/energy/energy.h"
+
+namespace posesynth {
+
+// posesynth's ensemble of energies, not in the paper: the mean of n
+// energies,
+//   E(H) = 1/n sum_i E_i(H),   so   exp(-E) = prod_i exp(-E_i)^(1/n),
+// the geometric mean of the experts' densities: a pose scores low only
+// where the experts agree that it explains the observation. For networks
+// trained alike whose errors differ (docs/cnn_energy.md, "Two networks as
+// one energy"). Its cost is the sum of the experts' costs.
+class MeanEnergy : public Energy {
+ public:
+  // Throws posesynth::Error without experts or with a null one.
+  explicit MeanEnergy(std::vector<std::unique_ptr<Energy>> experts);
+
+  double Evaluate(const Observation& observation, const Pose& pose) override;
+  std::vector<double> EvaluateBatch(const Observation& observation,
+                                    const std::vector<Pose>& poses) override;
+
+  const std::vector<std::unique_ptr<Energy>>& experts() const {
+    return experts_;
+  }
+
+ private:
+  // Adds to cost_ what the experts have spent since the last call.
+  void CollectCost();
+
+  std::vector<std::unique_ptr<Energy>> experts_;
+  std::vector<EnergyCost> collected_;  // the experts' costs at the last call
+};
+
+}  // namespace posesynth

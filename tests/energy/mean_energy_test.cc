@@ -1,0 +1,92 @@
+// MeanEnergy: the mean of its experts' energies, pose by pose and in a
+// batch, at the sum of their costs; refused without experts. MakeEnergy's
+// "cnn" with several weights files makes one.
+#include "posesynth/energy/mean_energy.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "posesynth/core/error.h"
+#include "posesynth/energy/energy_factory.h"
+
+namespace posesynth {
+namespace {
+
+// E(H) = slope * t_x + offset, one evaluation and one render per pose.
+class LinearEnergy : public Energy {
+ public:
+  LinearEnergy(double slope, double offset) : slope_(slope), offset_(offset) {}
+  double Evaluate(const Observation& /*observation*/,
+                  const Pose& pose) override {
+    ++cost_.evaluations;
+    ++cost_.renders;
+    return slope_ * pose.translation_mm().x() + offset_;
+  }
+
+ private:
+  double slope_, offset_;
+};
+
+MeanEnergy TwoLinearExperts() {
+  std::vector<std::unique_ptr<Energy>> experts;
+  experts.push_back(std::make_unique<LinearEnergy>(1.0, 0.0));
+  experts.push_back(std::make_unique<LinearEnergy>(-3.0, 10.0));
+  return MeanEnergy(std::move(experts));
+}
+
+Pose AtX(double x_mm) {
+  return Pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(x_mm, 0.0, 500.0));
+}
+
+TEST(MeanEnergyTest, IsTheMeanOfItsExpertsPoseByPoseAndInABatch) {
+  MeanEnergy energy = TwoLinearExperts();
+  const Observation observation;
+  // (x + (-3x + 10)) / 2 = 5 - x.
+  EXPECT_DOUBLE_EQ(energy.Evaluate(observation, AtX(2.0)), 3.0);
+  const std::vector<double> batch =
+      energy.EvaluateBatch(observation, {AtX(0.0), AtX(4.0), AtX(-1.0)});
+  EXPECT_EQ(batch, (std::vector<double>{5.0, 1.0, 6.0}));
+}
+
+TEST(MeanEnergyTest, CostsWhatItsExpertsCost) {
+  MeanEnergy energy = TwoLinearExperts();
+  const Observation observation;
+  energy.Evaluate(observation, AtX(0.0));
+  energy.EvaluateBatch(observation, {AtX(0.0), AtX(1.0)});
+  EXPECT_EQ(energy.cost().evaluations, 6);
+  EXPECT_EQ(energy.cost().renders, 6);
+  energy.ResetCost();
+  energy.Evaluate(observation, AtX(0.0));
+  EXPECT_EQ(energy.cost().evaluations, 2);
+}
+
+TEST(MeanEnergyTest, RefusesNoExpertsAndANullOne) {
+  EXPECT_THROW(MeanEnergy({}), Error);
+  std::vector<std::unique_ptr<Energy>> experts;
+  experts.push_back(nullptr);
+  EXPECT_THROW(MeanEnergy(std::move(experts)), Error);
+}
+
+TEST(MeanEnergyTest, TheFactoryAveragesCommaSeparatedWeightsFiles) {
+  const std::string file = POSESYNTH_SOURCE_DIR "/models/cnn_demo_lmo.pscnn";
+  EnergyFactoryConfig config;
+  config.cnn.weights_path = file + "," + file;
+  const std::unique_ptr<Energy> energy = MakeEnergy("cnn", config);
+  const auto* mean = dynamic_cast<const MeanEnergy*>(energy.get());
+  ASSERT_NE(mean, nullptr);
+  EXPECT_EQ(mean->experts().size(), 2u);
+  config.cnn.weights_path = file;
+  EXPECT_NE(dynamic_cast<const CnnEnergy*>(MakeEnergy("cnn", config).get()),
+            nullptr);
+  for (const std::string& files :
+       {file + ",", "," + file, file + ",," + file}) {
+    config.cnn.weights_path = files;
+    EXPECT_THROW(MakeEnergy("cnn", config), Error) << files;
+  }
+}
+
+}  // namespace
+}  // namespace posesynth
