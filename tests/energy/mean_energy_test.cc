@@ -84,7 +84,14 @@ TEST(MeanEnergyTest, TheFactoryAveragesCommaSeparatedWeightsFiles) {
   for (const std::string& files :
        {file + ",", "," + file, file + ",," + file}) {
     config.cnn.weights_path = files;
-    EXPECT_THROW(MakeEnergy("cnn", config), Error) << files;
+    try {
+      MakeEnergy("cnn", config);
+      ADD_FAILURE() << files << " was accepted";
+    } catch (const Error& error) {
+      EXPECT_EQ(
+          std::string(error.what()),
+          "energy 'cnn': an empty name in the weights files '" + files + "'");
+    }
   }
 }
 
