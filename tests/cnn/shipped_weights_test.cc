@@ -1,8 +1,9 @@
 // The CNN weights shipped in models/ (models/README.md) are what the README
 // says they are: the demo's network (16/16/16/32 kernels, 32/32 neurons,
-// 40x40 input, depth in diameters clipped to +-1, the mean pool), f alone
-// for the demo and E = 10 E_B + f at 640x480; each trained file beside its
-// initial weights, the chance baseline, of the same network and seed.
+// 40x40 input, depth in diameters clipped to +-1), f alone with the mean
+// pool for the demo, and E = 10 E_B + f at 640x480 with either pool (the
+// two experts whose mean posesynth_estimate takes); each trained file beside
+// its initial weights, the chance baseline, of the same network and seed.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -14,7 +15,7 @@ namespace {
 
 const std::string kModels = POSESYNTH_SOURCE_DIR "/models/";
 
-CnnArchitecture DemoArchitecture() {
+CnnArchitecture DemoArchitecture(GlobalPool global_pool) {
   CnnArchitecture architecture;
   architecture.input_size_px = 40;
   architecture.conv1 = 16;
@@ -23,18 +24,18 @@ CnnArchitecture DemoArchitecture() {
   architecture.conv4 = 32;
   architecture.fc1 = 32;
   architecture.fc2 = 32;
-  architecture.global_pool = GlobalPool::kMean;
+  architecture.global_pool = global_pool;
   return architecture;
 }
 
-void ExpectTrainedBesideInitial(const std::string& name,
+void ExpectTrainedBesideInitial(const std::string& name, GlobalPool global_pool,
                                 double brachmann_weight) {
   SCOPED_TRACE(name);
   const WeightsBlock trained = ReadWeightsFile(kModels + name + ".pscnn");
   const WeightsBlock initial =
       ReadWeightsFile(kModels + name + "_initial.pscnn");
   for (const WeightsBlock* block : {&trained, &initial}) {
-    EXPECT_EQ(block->header.architecture, DemoArchitecture());
+    EXPECT_EQ(block->header.architecture, DemoArchitecture(global_pool));
     EXPECT_EQ(block->header.input_encoding.depth_clip_diameters, 1.0);
     EXPECT_EQ(block->header.brachmann_weight, brachmann_weight);
   }
@@ -43,11 +44,12 @@ void ExpectTrainedBesideInitial(const std::string& name,
 }
 
 TEST(ShippedWeights, TheDemosNetworkIsTheLearnedEnergyAlone) {
-  ExpectTrainedBesideInitial("cnn_demo_lmo", 0.0);
+  ExpectTrainedBesideInitial("cnn_demo_lmo", GlobalPool::kMean, 0.0);
 }
 
-TEST(ShippedWeights, The640NetworkWeighsBrachmannsEnergyByTen) {
-  ExpectTrainedBesideInitial("cnn_lmo_640", 10.0);
+TEST(ShippedWeights, The640NetworksWeighBrachmannsEnergyByTen) {
+  ExpectTrainedBesideInitial("cnn_lmo_640", GlobalPool::kMean, 10.0);
+  ExpectTrainedBesideInitial("cnn_lmo_640_max", GlobalPool::kMax, 10.0);
 }
 
 }  // namespace
