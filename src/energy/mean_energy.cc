@@ -9,10 +9,8 @@ namespace posesynth {
 MeanEnergy::MeanEnergy(std::vector<std::unique_ptr<Energy>> experts)
     : experts_(std::move(experts)), collected_(experts_.size()) {
   if (experts_.empty()) throw Error("MeanEnergy: no energies to average");
-  for (const std::unique_ptr<Energy>& expert : experts_) {
-    if (!expert) throw Error("MeanEnergy: a null energy");
-  }
   for (size_t i = 0; i < experts_.size(); ++i) {
+    if (!experts_[i]) throw Error("MeanEnergy: a null energy");
     collected_[i] = experts_[i]->cost();
   }
 }
