@@ -21,21 +21,42 @@
 # (docs/cnn_energy.md).
 # Sizes come from configs/small.flags (SCALE=small, CI-sized, plumbing
 # only), configs/demo.flags (SCALE=demo: the demo's sizes, tens of minutes
-# on 2 cores) or configs/paper.flags (SCALE=paper). Output:
-# ${OUT:-experiment}/.
+# on 2 cores), configs/paper_cpu.flags (SCALE=paper_cpu: the paper's
+# 640x480 images and search, with a forest and a network sized for 2 cores,
+# about 2 hours) or configs/paper.flags (SCALE=paper). LMO_FOREST names a
+# trained forest of the 8 LM-O objects to test with instead of training one
+# (SCALE=paper_cpu: models/forest_lmo_transfer.bin unless LMO_FOREST is set,
+# empty to train one). Output: ${OUT:-experiment}/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scale="${SCALE:-small}"
 flags="configs/${scale}.flags"
 # The training tables of the forests and the CNN: as many as the test's,
 # except at the demo's size, whose test split is small (as scripts/demo.sh).
+# cnn_tables sizes the CNN's own tables, cnn_search the search of its
+# validation during training.
 train_tables=()
 test_tables=()
+cnn_search=()
+lmo_forest=""
 if [[ "${scale}" == demo ]]; then
   train_tables=(--synth_num_scenes=60 --synth_images_per_scene=8)
   # 50 test tables of 8 objects: 400 instances.
   test_tables=(--synth_num_scenes=10 --synth_images_per_scene=5)
+elif [[ "${scale}" == paper_cpu ]]; then
+  # 600 tables for the forest of objects 4 and 15, 120 for the CNN (80 to
+  # train on, 25 to validate on); the test: the 400 held-out instances of
+  # docs/transfer.md. Validation during training searches with 60
+  # hypotheses and 5 refined (as models/cnn_lmo_640.pscnn); the test with
+  # the paper's.
+  train_tables=(--synth_num_scenes=150 --synth_images_per_scene=4)
+  cnn_tables=(--synth_num_scenes=30 --synth_images_per_scene=4)
+  test_tables=(--synth_num_scenes=10 --synth_images_per_scene=5)
+  cnn_search=(--num_hypotheses=60 --inlier_num_refined=5 --inlier_max_steps=20)
+  lmo_forest=models/forest_lmo_transfer.bin
 fi
+lmo_forest="${LMO_FOREST-${lmo_forest}}"
+if [[ -z "${cnn_tables+set}" ]]; then cnn_tables=("${train_tables[@]}"); fi
 out="${OUT:-experiment}"
 bin="${POSESYNTH_BUILD_DIR:-build}"
 mkdir -p "${out}"
@@ -57,14 +78,20 @@ lmo_ids=1,5,6,8,9,10,11,12
 # The test side (Sec. 4.3, as the paper: another forest for testing): the 8
 # LM-O objects, LM-O-like occlusion, one forest and the same hypotheses
 # (same seeds) for every energy.
-"${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
-    --synth_split_name=train --synth_models_root=data/lmo --synth_seed=3 \
-    "${train_tables[@]}" --synth_output_dir="${out}/lmo"
+if [[ -z "${lmo_forest}" ]]; then
+  "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
+      --synth_split_name=train --synth_models_root=data/lmo --synth_seed=3 \
+      "${train_tables[@]}" --synth_output_dir="${out}/lmo"
+  "${bin}/posesynth_train_forest" --flagfile="${flags}" \
+      --forest_dataset="${out}/lmo" --forest_output="${out}/forest_lmo.bin"
+  lmo_forest="${out}/forest_lmo.bin"
+elif [[ ! -f "${lmo_forest}" ]]; then
+  echo "paper_experiment.sh: LMO_FOREST ${lmo_forest}: no such file" >&2
+  exit 1
+fi
 "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
     --synth_models_root=data/lmo --synth_occlusion_level=1.0 --synth_seed=4 \
     "${test_tables[@]}" --synth_output_dir="${out}/lmo"
-"${bin}/posesynth_train_forest" --flagfile="${flags}" \
-    --forest_dataset="${out}/lmo" --forest_output="${out}/forest_lmo.bin"
 
 if [[ "${protocol}" == paper ]]; then
   # The CNN's side (Sec. 4.2): a forest for objects 4 and 15, and occluded
@@ -78,7 +105,7 @@ if [[ "${protocol}" == paper ]]; then
   "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
       --synth_split_name=occluded --synth_models_root=data/lm_extra \
       --synth_obj_ids=4,15 --synth_distractor_roots=data/lmo \
-      --synth_seed=2 "${train_tables[@]}" --synth_output_dir="${out}/lm_extra"
+      --synth_seed=2 "${cnn_tables[@]}" --synth_output_dir="${out}/lm_extra"
   "${bin}/posesynth_train_forest" --flagfile="${flags}" \
       --forest_dataset="${out}/lm_extra" --forest_obj_ids=4,15 \
       --forest_eval_split=occluded --forest_output="${out}/forest_lm_extra.bin"
@@ -89,20 +116,20 @@ if [[ "${protocol}" == paper ]]; then
 elif [[ "${protocol}" == same_objects ]]; then
   "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
       --synth_split_name=cnn_train --synth_models_root=data/lmo \
-      --synth_seed=6 "${train_tables[@]}" --synth_output_dir="${out}/lmo"
+      --synth_seed=6 "${cnn_tables[@]}" --synth_output_dir="${out}/lmo"
   "${bin}/posesynth_generate" --flagfile="${flags}" --synth_split=test \
       --synth_split_name=cnn_val --synth_models_root=data/lmo \
       --synth_seed=7 "${test_tables[@]}" --synth_output_dir="${out}/lmo"
   cnn_data=(--cnn_train_dataset="${out}/lmo" --cnn_train_split=cnn_train
             --cnn_train_obj_ids="${lmo_ids}" --cnn_val_dataset="${out}/lmo"
             --cnn_val_split=cnn_val --cnn_val_obj_ids="${lmo_ids}"
-            --cnn_forest="${out}/forest_lmo.bin")
+            --cnn_forest="${lmo_forest}")
 else
   echo "paper_experiment.sh: PROTOCOL is paper or same_objects" >&2
   exit 1
 fi
 "${bin}/posesynth_train_cnn" --flagfile="${flags}" "${cnn_data[@]}" \
-    --cnn_output_dir="${out}/cnn"
+    "${cnn_search[@]}" --cnn_output_dir="${out}/cnn"
 
 # Every row on the same forest and the same hypotheses (--seed).
 rows=()
@@ -110,7 +137,7 @@ estimate() {  # name, seed, flags...
   local name="$1" seed="$2"
   shift 2
   "${bin}/posesynth_estimate" --flagfile="${flags}" \
-      --dataset="${out}/lmo" --split=test --forest="${out}/forest_lmo.bin" \
+      --dataset="${out}/lmo" --split=test --forest="${lmo_forest}" \
       --seed="${seed}" --output="${out}/results_${name}_seed${seed}.csv" "$@"
   "${bin}/posesynth_eval" --dataset="${out}/lmo" --split=test \
       --results="${out}/results_${name}_seed${seed}.csv" \
