@@ -89,7 +89,8 @@ DEFINE_int32(energy_max_triangles,
 DEFINE_string(cnn_weights, "",
               "energy cnn: weights file written by posesynth_train_cnn; "
               "several, comma-separated: the mean of their energies "
-              "(posesynth's ensemble, MeanEnergy)");
+              "(posesynth's ensemble; one input for all where they share "
+              "it)");
 DEFINE_string(cnn_precision, "fp32",
               "energy cnn of posesynth_estimate and posesynth_ablate: "
               "arithmetic of the network, fp32 or bf16 (the convolutions "

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "posesynth/core/error.h"
 #include "posesynth/energy/window.h"
@@ -10,15 +11,39 @@
 namespace posesynth {
 namespace {
 
-const std::shared_ptr<EnergyNetwork>& Checked(
-    const std::shared_ptr<EnergyNetwork>& network) {
-  if (!network) throw Error("CnnEnergy: no network");
-  if (network->architecture().input_channels != CnnEnergy::kNumChannels) {
-    throw Error("CnnEnergy: the network takes " +
-                std::to_string(network->architecture().input_channels) +
-                " channels, the energy makes 6");
+// The networks, once each is known to take the energy's six channels and
+// all the same input.
+std::vector<std::shared_ptr<EnergyNetwork>> Checked(
+    std::vector<std::shared_ptr<EnergyNetwork>> networks) {
+  if (networks.empty()) throw Error("CnnEnergy: no network");
+  for (const std::shared_ptr<EnergyNetwork>& network : networks) {
+    if (!network) throw Error("CnnEnergy: no network");
+    if (network->architecture().input_channels != CnnEnergy::kNumChannels) {
+      throw Error("CnnEnergy: the network takes " +
+                  std::to_string(network->architecture().input_channels) +
+                  " channels, the energy makes 6");
+    }
   }
-  return network;
+  if (!CnnEnergy::SameInput(networks)) {
+    std::string inputs;
+    for (const std::shared_ptr<EnergyNetwork>& network : networks) {
+      inputs += (inputs.empty() ? "" : "; ") +
+                std::to_string(network->architecture().input_size_px) +
+                " px, " + network->header().input_encoding.ToString();
+    }
+    throw Error("CnnEnergy: the networks take different inputs (" + inputs +
+                ")");
+  }
+  return networks;
+}
+
+double MeanBrachmannWeight(
+    const std::vector<std::shared_ptr<EnergyNetwork>>& networks) {
+  double sum = 0.0;
+  for (const auto& network : networks) {
+    sum += network->header().brachmann_weight;
+  }
+  return sum / static_cast<double>(networks.size());
 }
 
 bool HasDepth(float depth_mm) {
@@ -29,10 +54,29 @@ bool HasDepth(float depth_mm) {
 
 CnnEnergy::CnnEnergy(std::shared_ptr<EnergyNetwork> network,
                      const CnnEnergyConfig& config)
-    : network_(Checked(network)),
+    : CnnEnergy(std::vector<std::shared_ptr<EnergyNetwork>>{std::move(network)},
+                config) {}
+
+CnnEnergy::CnnEnergy(std::vector<std::shared_ptr<EnergyNetwork>> networks,
+                     const CnnEnergyConfig& config)
+    : networks_(Checked(std::move(networks))),
+      brachmann_weight_(MeanBrachmannWeight(networks_)),
       config_(config),
-      size_px_(network_->architecture().input_size_px),
+      size_px_(networks_.front()->architecture().input_size_px),
       renderer_(size_px_, config.max_triangles) {}
+
+bool CnnEnergy::SameInput(
+    const std::vector<std::shared_ptr<EnergyNetwork>>& networks) {
+  for (const std::shared_ptr<EnergyNetwork>& network : networks) {
+    const EnergyNetwork& first = *networks.front();
+    if (network->architecture().input_size_px !=
+            first.architecture().input_size_px ||
+        !(network->header().input_encoding == first.header().input_encoding)) {
+      return false;
+    }
+  }
+  return true;
+}
 
 RenderWindow CnnEnergy::Window(const Observation& observation,
                                const Pose& pose) const {
@@ -61,7 +105,7 @@ void CnnEnergy::FillInput(const Observation& observation, const Pose& pose,
   const ObjectPrediction& prediction = *observation.prediction;
   const double t_z = pose.translation_mm().z();
   const double diameter_mm = observation.model->info.diameter_mm;
-  const CnnInputEncoding& encoding = network_->header().input_encoding;
+  const CnnInputEncoding& encoding = networks_.front()->header().input_encoding;
   // A depth relative to t_z as the network takes it (CnnInputEncoding).
   auto depth_channel = [&](double relative_mm) {
     if (encoding.depth_in_millimetres()) return static_cast<float>(relative_mm);
@@ -164,9 +208,15 @@ std::vector<double> CnnEnergy::EvaluateBatch(const Observation& observation,
                                              const std::vector<Pose>& poses) {
   if (poses.empty()) return {};
   cost_.evaluations += static_cast<int64_t>(poses.size());
-  std::vector<double> energies =
-      network_->Forward(MakeInput(observation, poses));
-  if (network_->header().brachmann_weight > 0.0) {
+  const CnnInput input = MakeInput(observation, poses);
+  std::vector<double> energies(poses.size(), 0.0);
+  for (const std::shared_ptr<EnergyNetwork>& network : networks_) {
+    const std::vector<double> f = network->Forward(input);
+    for (size_t k = 0; k < poses.size(); ++k) energies[k] += f[k];
+  }
+  const double n = static_cast<double>(networks_.size());
+  for (double& energy : energies) energy /= n;
+  if (brachmann_weight_ > 0.0) {
     const std::vector<double> fixed = BrachmannTerm(observation, poses);
     for (size_t k = 0; k < poses.size(); ++k) energies[k] += fixed[k];
   }
@@ -175,7 +225,7 @@ std::vector<double> CnnEnergy::EvaluateBatch(const Observation& observation,
 
 std::vector<double> CnnEnergy::BrachmannTerm(const Observation& observation,
                                              const std::vector<Pose>& poses) {
-  const double alpha = network_->header().brachmann_weight;
+  const double alpha = brachmann_weight_;
   std::vector<double> terms(poses.size(), 0.0);
   if (alpha == 0.0) return terms;
   if (!brachmann_) {

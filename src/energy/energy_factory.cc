@@ -17,22 +17,30 @@ std::unique_ptr<Energy> MakeEnergy(const std::string& name,
     if (config.cnn.weights_path.empty()) {
       throw Error("energy 'cnn' needs a weights file (CnnEnergyConfig)");
     }
-    // Several files, comma-separated: the mean of their energies.
+    // Several files, comma-separated: the mean of their energies, over one
+    // input where the networks share it.
     const std::string& files = config.cnn.weights_path;
     if (files.front() == ',' || files.back() == ',' ||
         files.find(",,") != std::string::npos) {
       throw Error("energy 'cnn': an empty name in the weights files '" + files +
                   "'");
     }
-    std::vector<std::unique_ptr<Energy>> experts;
+    std::vector<std::shared_ptr<EnergyNetwork>> networks;
     std::stringstream paths(files);
     std::string path;
     while (std::getline(paths, path, ',')) {
-      auto network = std::make_shared<EnergyNetwork>(EnergyNetwork::Load(path));
-      network->SetForwardPrecision(config.cnn.forward_precision);
-      experts.push_back(std::make_unique<CnnEnergy>(network, config.cnn));
+      networks.push_back(
+          std::make_shared<EnergyNetwork>(EnergyNetwork::Load(path)));
+      networks.back()->SetForwardPrecision(config.cnn.forward_precision);
     }
-    if (experts.size() == 1) return std::move(experts.front());
+    if (CnnEnergy::SameInput(networks)) {
+      return std::make_unique<CnnEnergy>(std::move(networks), config.cnn);
+    }
+    std::vector<std::unique_ptr<Energy>> experts;
+    for (std::shared_ptr<EnergyNetwork>& network : networks) {
+      experts.push_back(
+          std::make_unique<CnnEnergy>(std::move(network), config.cnn));
+    }
     return std::make_unique<MeanEnergy>(std::move(experts));
   }
   std::string known;

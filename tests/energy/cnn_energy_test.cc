@@ -9,6 +9,7 @@
 
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
+#include "posesynth/energy/mean_energy.h"
 #include "posesynth/energy/window.h"
 
 namespace posesynth {
@@ -222,6 +223,60 @@ TEST_F(CnnEnergyTest, ResidualWeightsAddBrachmannsEnergy) {
   // One network render and one Brachmann render per pose.
   EXPECT_EQ(residual.cost().renders, 2 * static_cast<int64_t>(poses.size()));
   EXPECT_EQ(residual.cost().evaluations, static_cast<int64_t>(poses.size()));
+}
+
+// Two networks in one CnnEnergy: the MeanEnergy of their CnnEnergys,
+// alpha E_B included, at the renders of one.
+TEST_F(CnnEnergyTest, SeveralNetworksAreTheMeanOfTheirEnergiesOverOneInput) {
+  std::vector<Pose> poses;
+  for (int k = 0; k < 4; ++k) {
+    poses.emplace_back(Eigen::Matrix3d::Identity(),
+                       Eigen::Vector3d(5.0 * k, -4.0 * k, 590 + 12 * k));
+  }
+  Rng rng(3);
+  const EnergyNetwork other(TinyArchitecture(), rng);
+  const auto first = ResidualCopy(*network_, 2.5);
+  const auto second = ResidualCopy(other, 0.5);
+  CnnEnergyConfig config;
+  CnnEnergy ensemble({first, second}, config);
+  std::vector<std::unique_ptr<Energy>> experts;
+  experts.push_back(std::make_unique<CnnEnergy>(first, config));
+  experts.push_back(std::make_unique<CnnEnergy>(second, config));
+  MeanEnergy mean(std::move(experts));
+
+  const std::vector<double> e = ensemble.EvaluateBatch(observation_, poses);
+  const std::vector<double> expected = mean.EvaluateBatch(observation_, poses);
+  ASSERT_EQ(e.size(), poses.size());
+  for (size_t k = 0; k < poses.size(); ++k) {
+    EXPECT_NEAR(e[k], expected[k], 1e-6 * (1 + std::abs(expected[k])));
+    EXPECT_NEAR(ensemble.Evaluate(observation_, poses[k]), e[k],
+                1e-5 * (1 + std::abs(e[k])));
+  }
+  EXPECT_NE(e[0], e[3]);
+  // One network render and one Brachmann render per pose, against four.
+  const int64_t n = static_cast<int64_t>(poses.size());
+  EXPECT_EQ(ensemble.cost().renders, 2 * 2 * n);  // the batch and one by one
+  EXPECT_EQ(mean.cost().renders, 4 * n);
+  EXPECT_EQ(
+      ensemble.BrachmannTerm(observation_, poses)[1],
+      1.5 * BrachmannEnergy(config.brachmann).Evaluate(observation_, poses[1]));
+}
+
+TEST_F(CnnEnergyTest, RefusesNetworksOfDifferentInputs) {
+  CnnArchitecture smaller = TinyArchitecture();
+  smaller.input_size_px = kInputPx / 2;
+  Rng rng(4);
+  const auto other = std::make_shared<EnergyNetwork>(smaller, rng);
+  EXPECT_FALSE(CnnEnergy::SameInput({network_, other}));
+  EXPECT_TRUE(CnnEnergy::SameInput({network_, network_}));
+  EXPECT_THROW(CnnEnergy({network_, other}, CnnEnergyConfig()), Error);
+  EXPECT_THROW(CnnEnergy(std::vector<std::shared_ptr<EnergyNetwork>>{},
+                         CnnEnergyConfig()),
+               Error);
+  EXPECT_THROW(
+      CnnEnergy(std::vector<std::shared_ptr<EnergyNetwork>>{network_, nullptr},
+                CnnEnergyConfig()),
+      Error);
 }
 
 TEST_F(CnnEnergyTest, RefusesMismatchedObservationAndNetwork) {

@@ -1,14 +1,20 @@
 // MakeEnergy's "cnn": the loaded network computes in
 // CnnEnergyConfig::forward_precision (float32 unless asked), and bfloat16
 // is refused where this machine cannot run it (EnergyNetwork::
-// BFloat16Supported).
+// BFloat16Supported). Several comma-separated weights files make one
+// CnnEnergy of all the networks where they take one input, else a
+// MeanEnergy; an empty name among them is refused.
 #include "posesynth/energy/energy_factory.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <memory>
+#include <string>
 
 #include "posesynth/core/error.h"
+#include "posesynth/energy/mean_energy.h"
 
 namespace posesynth {
 namespace {
@@ -16,7 +22,7 @@ namespace {
 CnnPrecision NetworkPrecision(const Energy& energy) {
   const auto* cnn = dynamic_cast<const CnnEnergy*>(&energy);
   EXPECT_NE(cnn, nullptr);
-  return cnn ? cnn->shared_network()->forward_precision()
+  return cnn ? cnn->networks().front()->forward_precision()
              : CnnPrecision::kFloat32;
 }
 
@@ -33,6 +39,57 @@ TEST(EnergyFactoryTest, CnnNetworkComputesInTheConfiguredPrecision) {
   }
   EXPECT_EQ(NetworkPrecision(*MakeEnergy("cnn", config)),
             CnnPrecision::kBFloat16);
+}
+
+const std::string kDemoWeights =
+    POSESYNTH_SOURCE_DIR "/models/cnn_demo_lmo.pscnn";
+
+TEST(EnergyFactoryTest, WeightsFilesOfOneInputMakeOneCnnEnergy) {
+  EnergyFactoryConfig config;
+  config.cnn.weights_path = kDemoWeights + "," + kDemoWeights;
+  const std::unique_ptr<Energy> energy = MakeEnergy("cnn", config);
+  const auto* cnn = dynamic_cast<const CnnEnergy*>(energy.get());
+  ASSERT_NE(cnn, nullptr);
+  EXPECT_EQ(cnn->networks().size(), 2u);
+  config.cnn.weights_path = kDemoWeights;
+  const std::unique_ptr<Energy> one = MakeEnergy("cnn", config);
+  ASSERT_NE(dynamic_cast<const CnnEnergy*>(one.get()), nullptr);
+  EXPECT_EQ(dynamic_cast<const CnnEnergy*>(one.get())->networks().size(), 1u);
+}
+
+TEST(EnergyFactoryTest, WeightsFilesOfDifferentInputsMakeAMeanEnergy) {
+  // A network of another input size than the demo's 40 px.
+  CnnArchitecture architecture;
+  architecture.input_size_px = 24;
+  architecture.conv1 = architecture.conv2 = architecture.conv3 = 2;
+  architecture.conv4 = architecture.fc1 = architecture.fc2 = 2;
+  Rng rng(1);
+  const std::string other = ::testing::TempDir() + "/other_input_" +
+                            std::to_string(getpid()) + ".pscnn";
+  EnergyNetwork(architecture, rng).Save(other);
+  EnergyFactoryConfig config;
+  config.cnn.weights_path = kDemoWeights + "," + other;
+  const std::unique_ptr<Energy> energy = MakeEnergy("cnn", config);
+  std::remove(other.c_str());
+  const auto* mean = dynamic_cast<const MeanEnergy*>(energy.get());
+  ASSERT_NE(mean, nullptr);
+  EXPECT_EQ(mean->experts().size(), 2u);
+}
+
+TEST(EnergyFactoryTest, RefusesAnEmptyNameAmongTheWeightsFiles) {
+  EnergyFactoryConfig config;
+  for (const std::string& files : {kDemoWeights + ",", "," + kDemoWeights,
+                                   kDemoWeights + ",," + kDemoWeights}) {
+    config.cnn.weights_path = files;
+    try {
+      MakeEnergy("cnn", config);
+      ADD_FAILURE() << files << " was accepted";
+    } catch (const Error& error) {
+      EXPECT_EQ(
+          std::string(error.what()),
+          "energy 'cnn': an empty name in the weights files '" + files + "'");
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 // MeanEnergy: the mean of its experts' energies, pose by pose and in a
-// batch, at the sum of their costs; refused without experts. MakeEnergy's
-// "cnn" with several weights files makes one.
+// batch, at the sum of their costs; refused without experts.
 #include "posesynth/energy/mean_energy.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +9,6 @@
 #include <vector>
 
 #include "posesynth/core/error.h"
-#include "posesynth/energy/energy_factory.h"
 
 namespace posesynth {
 namespace {
@@ -68,31 +66,6 @@ TEST(MeanEnergyTest, RefusesNoExpertsAndANullOne) {
   std::vector<std::unique_ptr<Energy>> experts;
   experts.push_back(nullptr);
   EXPECT_THROW(MeanEnergy(std::move(experts)), Error);
-}
-
-TEST(MeanEnergyTest, TheFactoryAveragesCommaSeparatedWeightsFiles) {
-  const std::string file = POSESYNTH_SOURCE_DIR "/models/cnn_demo_lmo.pscnn";
-  EnergyFactoryConfig config;
-  config.cnn.weights_path = file + "," + file;
-  const std::unique_ptr<Energy> energy = MakeEnergy("cnn", config);
-  const auto* mean = dynamic_cast<const MeanEnergy*>(energy.get());
-  ASSERT_NE(mean, nullptr);
-  EXPECT_EQ(mean->experts().size(), 2u);
-  config.cnn.weights_path = file;
-  EXPECT_NE(dynamic_cast<const CnnEnergy*>(MakeEnergy("cnn", config).get()),
-            nullptr);
-  for (const std::string& files :
-       {file + ",", "," + file, file + ",," + file}) {
-    config.cnn.weights_path = files;
-    try {
-      MakeEnergy("cnn", config);
-      ADD_FAILURE() << files << " was accepted";
-    } catch (const Error& error) {
-      EXPECT_EQ(
-          std::string(error.what()),
-          "energy 'cnn': an empty name in the weights files '" + files + "'");
-    }
-  }
 }
 
 }  // namespace

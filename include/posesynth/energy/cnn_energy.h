@@ -52,11 +52,23 @@ struct CnnEnergyConfig {
 // alpha > 0) complete Brachmann's energy instead of replacing it,
 //   E(H) = alpha E_B(H) + f(x, r(H); theta),
 // with E_B the BrachmannEnergy of config.brachmann.
+//
+// Several networks that take the same input make posesynth's ensemble (not
+// in the paper), the mean of their energies,
+//   E(H) = 1/n sum_i (alpha_i E_B(H) + f_i(x, r(H); theta_i))
+//        = mean(alpha) E_B(H) + 1/n sum_i f_i(x, r(H); theta_i),
+// which is MeanEnergy of their CnnEnergys at the cost of one: one render,
+// one input and one E_B per pose (docs/cnn_energy.md, "Two networks as one
+// energy").
 class CnnEnergy : public Energy {
  public:
   // The network is shared (Forward is const; training updates it between
   // evaluations). Throws posesynth::Error unless it takes six channels.
   CnnEnergy(std::shared_ptr<EnergyNetwork> network,
+            const CnnEnergyConfig& config);
+  // The ensemble. Throws posesynth::Error without networks, with a null one,
+  // or unless all take six channels of one size and encoding.
+  CnnEnergy(std::vector<std::shared_ptr<EnergyNetwork>> networks,
             const CnnEnergyConfig& config);
 
   double Evaluate(const Observation& observation, const Pose& pose) override;
@@ -70,18 +82,22 @@ class CnnEnergy : public Energy {
   CnnInput MakeInput(const Observation& observation,
                      const std::vector<Pose>& poses);
 
-  // alpha E_B(H) of each pose (one Brachmann render each): the part of the
-  // residual energy that training leaves fixed; zeros for the paper's
-  // energy (alpha = 0), without rendering.
+  // alpha E_B(H) of each pose (one Brachmann render each; alpha the mean of
+  // the networks'): the part of the residual energy that training leaves
+  // fixed; zeros for the paper's energy (alpha = 0), without rendering.
   std::vector<double> BrachmannTerm(const Observation& observation,
                                     const std::vector<Pose>& poses);
 
   // The window of pose H, sampled at the network's input size.
   RenderWindow Window(const Observation& observation, const Pose& pose) const;
 
-  EnergyNetwork& network() { return *network_; }
-  const std::shared_ptr<EnergyNetwork>& shared_network() const {
-    return network_;
+  // Whether the networks (none null) take one input size and encoding: one
+  // CnnEnergy can hold them all.
+  static bool SameInput(
+      const std::vector<std::shared_ptr<EnergyNetwork>>& networks);
+
+  const std::vector<std::shared_ptr<EnergyNetwork>>& networks() const {
+    return networks_;
   }
 
   static constexpr int kNumChannels = 6;
@@ -90,7 +106,8 @@ class CnnEnergy : public Energy {
   void FillInput(const Observation& observation, const Pose& pose,
                  float* image);
 
-  std::shared_ptr<EnergyNetwork> network_;
+  std::vector<std::shared_ptr<EnergyNetwork>> networks_;
+  double brachmann_weight_;  // alpha: the mean of the networks'
   CnnEnergyConfig config_;
   int size_px_;
   ObjectRenderer renderer_;

@@ -21,9 +21,11 @@ struct EnergyFactoryConfig {
 // The energies by name: "brachmann" (BrachmannEnergy), "cnn" (CnnEnergy
 // with the network of config.cnn.weights_path, computing in
 // config.cnn.forward_precision; several comma-separated files give the
-// MeanEnergy of their CnnEnergies). Throws posesynth::Error naming the known
-// energies for any other name, and for a precision this machine lacks. Each
-// call makes a new instance (one per thread: energies render).
+// mean of their energies: one CnnEnergy of all the networks where they take
+// the same input, else the MeanEnergy of their CnnEnergies). Throws
+// posesynth::Error naming the known energies for any other name, and for a
+// precision this machine lacks. Each call makes a new instance (one per thread:
+// energies render).
 std::unique_ptr<Energy> MakeEnergy(const std::string& name,
                                    const EnergyFactoryConfig& config);
 
