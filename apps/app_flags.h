@@ -5,9 +5,11 @@
 
 #include <exception>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flagfile.h"
+#include "posesynth/core/comma_list.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -65,12 +67,8 @@ inline void ParseAppFlags(int* argc, char*** argv) {
 // The non-empty items of a comma-separated list ("a,,b" -> {"a", "b"}).
 inline std::vector<std::string> SplitList(const std::string& text) {
   std::vector<std::string> items;
-  size_t begin = 0;
-  while (begin <= text.size()) {
-    size_t end = text.find(',', begin);
-    if (end == std::string::npos) end = text.size();
-    if (end > begin) items.push_back(text.substr(begin, end - begin));
-    begin = end + 1;
+  for (std::string& item : SplitCommas(text)) {
+    if (!item.empty()) items.push_back(std::move(item));
   }
   return items;
 }
@@ -81,13 +79,7 @@ inline std::vector<std::string> SplitList(const std::string& text) {
 inline std::vector<int> ParseIdList(const std::string& flag_name,
                                     const std::string& text) {
   std::vector<int> ids;
-  size_t begin = 0;
-  while (begin <= text.size()) {
-    size_t end = text.find(',', begin);
-    if (end == std::string::npos) end = text.size();
-    const std::string item = text.substr(begin, end - begin);
-    begin = end + 1;
-    if (item.empty()) continue;
+  for (const std::string& item : SplitList(text)) {
     size_t parsed = 0;
     int id = 0;
     try {

@@ -1,8 +1,8 @@
 #include "posesynth/energy/energy_factory.h"
 
-#include <sstream>
 #include <utility>
 
+#include "posesynth/core/comma_list.h"
 #include "posesynth/core/error.h"
 #include "posesynth/energy/mean_energy.h"
 
@@ -20,15 +20,12 @@ std::unique_ptr<Energy> MakeEnergy(const std::string& name,
     // Several files, comma-separated: the mean of their energies, over one
     // input where the networks share it.
     const std::string& files = config.cnn.weights_path;
-    if (files.front() == ',' || files.back() == ',' ||
-        files.find(",,") != std::string::npos) {
-      throw Error("energy 'cnn': an empty name in the weights files '" + files +
-                  "'");
-    }
     std::vector<std::shared_ptr<EnergyNetwork>> networks;
-    std::stringstream paths(files);
-    std::string path;
-    while (std::getline(paths, path, ',')) {
+    for (const std::string& path : SplitCommas(files)) {
+      if (path.empty()) {
+        throw Error("energy 'cnn': an empty name in the weights files '" +
+                    files + "'");
+      }
       networks.push_back(
           std::make_shared<EnergyNetwork>(EnergyNetwork::Load(path)));
       networks.back()->SetForwardPrecision(config.cnn.forward_precision);
