@@ -26,7 +26,8 @@
 # about 2 hours) or configs/paper.flags (SCALE=paper). LMO_FOREST names a
 # trained forest of the 8 LM-O objects to test with instead of training one
 # (SCALE=paper_cpu: models/forest_lmo_transfer.bin unless LMO_FOREST is set,
-# empty to train one). Output: ${OUT:-experiment}/.
+# empty to train one). THREADS: frames estimated in parallel (default 1; the
+# results do not depend on it). Output: ${OUT:-experiment}/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scale="${SCALE:-small}"
@@ -45,14 +46,19 @@ if [[ "${scale}" == demo ]]; then
   test_tables=(--synth_num_scenes=10 --synth_images_per_scene=5)
 elif [[ "${scale}" == paper_cpu ]]; then
   # 600 tables for the forest of objects 4 and 15, 120 for the CNN (80 to
-  # train on, 25 to validate on); the test: the 400 held-out instances of
-  # docs/transfer.md. Validation during training searches with 60
-  # hypotheses and 5 refined (as models/cnn_lmo_640.pscnn); the test with
-  # the paper's.
+  # train on, 50 to validate on); the test: the 400 held-out instances of
+  # docs/transfer.md. The same_objects protocol validates on 8 objects per
+  # image with 60 hypotheses and 5 refined (as models/cnn_lmo_640.pscnn);
+  # the paper's protocol, on one object per image, with the test's search:
+  # with 5 refined its validation stayed at 60% of 25 from step 100 to 1000
+  # (the candidates, not the energy, decided it).
   train_tables=(--synth_num_scenes=150 --synth_images_per_scene=4)
   cnn_tables=(--synth_num_scenes=30 --synth_images_per_scene=4)
   test_tables=(--synth_num_scenes=10 --synth_images_per_scene=5)
-  cnn_search=(--num_hypotheses=60 --inlier_num_refined=5 --inlier_max_steps=20)
+  if [[ "${PROTOCOL:-paper}" == same_objects ]]; then
+    cnn_search=(--num_hypotheses=60 --inlier_num_refined=5
+                --inlier_max_steps=20)
+  fi
   lmo_forest=models/forest_lmo_transfer.bin
 fi
 lmo_forest="${LMO_FOREST-${lmo_forest}}"
@@ -138,7 +144,8 @@ estimate() {  # name, seed, flags...
   shift 2
   "${bin}/posesynth_estimate" --flagfile="${flags}" \
       --dataset="${out}/lmo" --split=test --forest="${lmo_forest}" \
-      --seed="${seed}" --output="${out}/results_${name}_seed${seed}.csv" "$@"
+      --seed="${seed}" --threads="${THREADS:-1}" \
+      --output="${out}/results_${name}_seed${seed}.csv" "$@"
   "${bin}/posesynth_eval" --dataset="${out}/lmo" --split=test \
       --results="${out}/results_${name}_seed${seed}.csv" \
       --out="${out}/eval_${name}_seed${seed}" \
