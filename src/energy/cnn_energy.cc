@@ -60,15 +60,14 @@ CnnEnergy::CnnEnergy(std::shared_ptr<EnergyNetwork> network,
 CnnEnergy::CnnEnergy(std::vector<std::shared_ptr<EnergyNetwork>> networks,
                      const CnnEnergyConfig& config)
     : networks_(Checked(std::move(networks))),
-      brachmann_weight_(MeanBrachmannWeight(networks_)),
       config_(config),
       size_px_(networks_.front()->architecture().input_size_px),
       renderer_(size_px_, config.max_triangles) {}
 
 bool CnnEnergy::SameInput(
     const std::vector<std::shared_ptr<EnergyNetwork>>& networks) {
+  const EnergyNetwork& first = *networks.front();
   for (const std::shared_ptr<EnergyNetwork>& network : networks) {
-    const EnergyNetwork& first = *networks.front();
     if (network->architecture().input_size_px !=
             first.architecture().input_size_px ||
         !(network->header().input_encoding == first.header().input_encoding)) {
@@ -216,7 +215,7 @@ std::vector<double> CnnEnergy::EvaluateBatch(const Observation& observation,
   }
   const double n = static_cast<double>(networks_.size());
   for (double& energy : energies) energy /= n;
-  if (brachmann_weight_ > 0.0) {
+  if (MeanBrachmannWeight(networks_) > 0.0) {
     const std::vector<double> fixed = BrachmannTerm(observation, poses);
     for (size_t k = 0; k < poses.size(); ++k) energies[k] += fixed[k];
   }
@@ -225,7 +224,7 @@ std::vector<double> CnnEnergy::EvaluateBatch(const Observation& observation,
 
 std::vector<double> CnnEnergy::BrachmannTerm(const Observation& observation,
                                              const std::vector<Pose>& poses) {
-  const double alpha = brachmann_weight_;
+  const double alpha = MeanBrachmannWeight(networks_);
   std::vector<double> terms(poses.size(), 0.0);
   if (alpha == 0.0) return terms;
   if (!brachmann_) {

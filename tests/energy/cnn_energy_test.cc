@@ -257,19 +257,37 @@ TEST_F(CnnEnergyTest, SeveralNetworksAreTheMeanOfTheirEnergiesOverOneInput) {
   const int64_t n = static_cast<int64_t>(poses.size());
   EXPECT_EQ(ensemble.cost().renders, 2 * 2 * n);  // the batch and one by one
   EXPECT_EQ(mean.cost().renders, 4 * n);
-  EXPECT_EQ(
-      ensemble.BrachmannTerm(observation_, poses)[1],
-      1.5 * BrachmannEnergy(config.brachmann).Evaluate(observation_, poses[1]));
+  const double e_b =
+      BrachmannEnergy(config.brachmann).Evaluate(observation_, poses[1]);
+  EXPECT_DOUBLE_EQ(ensemble.BrachmannTerm(observation_, poses)[1], 1.5 * e_b);
+  // alpha is read at each evaluation: a weight set later counts.
+  second->SetBrachmannWeight(1.5);
+  EXPECT_DOUBLE_EQ(ensemble.BrachmannTerm(observation_, poses)[1], 2.0 * e_b);
 }
 
 TEST_F(CnnEnergyTest, RefusesNetworksOfDifferentInputs) {
   CnnArchitecture smaller = TinyArchitecture();
   smaller.input_size_px = kInputPx / 2;
   Rng rng(4);
-  const auto other = std::make_shared<EnergyNetwork>(smaller, rng);
-  EXPECT_FALSE(CnnEnergy::SameInput({network_, other}));
+  const auto other_size = std::make_shared<EnergyNetwork>(smaller, rng);
+  auto other_encoding =
+      std::make_shared<EnergyNetwork>(TinyArchitecture(), rng);
+  CnnInputEncoding clipped;
+  clipped.depth_clip_diameters = 1.0;
+  other_encoding->SetInputEncoding(clipped);
   EXPECT_TRUE(CnnEnergy::SameInput({network_, network_}));
-  EXPECT_THROW(CnnEnergy({network_, other}, CnnEnergyConfig()), Error);
+  EXPECT_FALSE(CnnEnergy::SameInput({network_, other_size}));
+  EXPECT_FALSE(CnnEnergy::SameInput({network_, other_encoding}));
+  try {
+    CnnEnergy({network_, other_size}, CnnEnergyConfig());
+    ADD_FAILURE() << "networks of 40 and 20 px were accepted";
+  } catch (const Error& error) {
+    const std::string mm = network_->header().input_encoding.ToString();
+    EXPECT_EQ(std::string(error.what()),
+              "CnnEnergy: the networks take different inputs (40 px, " + mm +
+                  "; 20 px, " + mm + ")");
+  }
+  EXPECT_THROW(CnnEnergy({network_, other_encoding}, CnnEnergyConfig()), Error);
   EXPECT_THROW(CnnEnergy(std::vector<std::shared_ptr<EnergyNetwork>>{},
                          CnnEnergyConfig()),
                Error);

@@ -57,9 +57,10 @@ struct CnnEnergyConfig {
 // in the paper), the mean of their energies,
 //   E(H) = 1/n sum_i (alpha_i E_B(H) + f_i(x, r(H); theta_i))
 //        = mean(alpha) E_B(H) + 1/n sum_i f_i(x, r(H); theta_i),
-// which is MeanEnergy of their CnnEnergys at the cost of one: one render,
-// one input and one E_B per pose (docs/cnn_energy.md, "Two networks as one
-// energy").
+// which is MeanEnergy of their CnnEnergys with the renders of one: one
+// render, one input and one E_B per pose, and n forward passes
+// (docs/cnn_energy.md, "Two networks as one energy"). alpha is read from
+// the networks' headers at each evaluation.
 class CnnEnergy : public Energy {
  public:
   // The network is shared (Forward is const; training updates it between
@@ -107,7 +108,6 @@ class CnnEnergy : public Energy {
                  float* image);
 
   std::vector<std::shared_ptr<EnergyNetwork>> networks_;
-  double brachmann_weight_;  // alpha: the mean of the networks'
   CnnEnergyConfig config_;
   int size_px_;
   ObjectRenderer renderer_;
