@@ -32,26 +32,28 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scale="${SCALE:-small}"
 flags="configs/${scale}.flags"
-# The training tables of the forests and the CNN: as many as the test's,
-# except at the demo's size, whose test split is small (as scripts/demo.sh).
-# cnn_tables sizes the CNN's own tables, cnn_search the search of its
-# validation during training.
+# train_tables sizes the forests' training tables, cnn_tables the CNN's and
+# test_tables the test's: all as many as configs/<scale>.flags says except
+# at the demo's size and paper_cpu's. cnn_search is the search of the CNN's
+# training (the chains start at its result) and validation.
 train_tables=()
 test_tables=()
 cnn_search=()
 lmo_forest=""
 if [[ "${scale}" == demo ]]; then
   train_tables=(--synth_num_scenes=60 --synth_images_per_scene=8)
+  cnn_tables=("${train_tables[@]}")
   # 50 test tables of 8 objects: 400 instances.
   test_tables=(--synth_num_scenes=10 --synth_images_per_scene=5)
 elif [[ "${scale}" == paper_cpu ]]; then
   # 600 tables for the forest of objects 4 and 15, 120 for the CNN (80 to
   # train on, 50 to validate on); the test: the 400 held-out instances of
-  # docs/transfer.md. The same_objects protocol validates on 8 objects per
-  # image with 60 hypotheses and 5 refined (as models/cnn_lmo_640.pscnn);
-  # the paper's protocol, on one object per image, with the test's search:
-  # with 5 refined its validation stayed at 60% of 25 from step 100 to 1000
-  # (the candidates, not the energy, decided it).
+  # docs/transfer.md. The same_objects protocol trains and validates (8
+  # objects per image) with 60 hypotheses and 5 refined (as
+  # models/cnn_lmo_640.pscnn); the paper's protocol (one object per image)
+  # with the test's search: with 5 refined its validation stayed at 60% of
+  # 25 from step 100 to 1000, with the test's search it moved from 60 to
+  # 68% of 50.
   train_tables=(--synth_num_scenes=150 --synth_images_per_scene=4)
   cnn_tables=(--synth_num_scenes=30 --synth_images_per_scene=4)
   test_tables=(--synth_num_scenes=10 --synth_images_per_scene=5)
@@ -60,9 +62,10 @@ elif [[ "${scale}" == paper_cpu ]]; then
                 --inlier_max_steps=20)
   fi
   lmo_forest=models/forest_lmo_transfer.bin
+else
+  cnn_tables=()
 fi
 lmo_forest="${LMO_FOREST-${lmo_forest}}"
-if [[ -z "${cnn_tables+set}" ]]; then cnn_tables=("${train_tables[@]}"); fi
 out="${OUT:-experiment}"
 bin="${POSESYNTH_BUILD_DIR:-build}"
 mkdir -p "${out}"
