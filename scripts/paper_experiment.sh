@@ -23,14 +23,15 @@
 # only), configs/demo.flags (SCALE=demo: the demo's sizes, tens of minutes
 # on 2 cores), configs/paper_cpu.flags (SCALE=paper_cpu: the paper's
 # 640x480 images and search, with a forest and a network sized for 2 cores,
-# about 2 hours) or configs/paper.flags (SCALE=paper). LMO_FOREST names a
-# trained forest of the 8 LM-O objects to test with instead of training one
-# (SCALE=paper_cpu: models/forest_lmo_transfer.bin unless LMO_FOREST is set,
-# empty to train one). THREADS: frames estimated in parallel (default 1; the
+# about 70 minutes with THREADS=2) or configs/paper.flags (SCALE=paper).
+# LMO_FOREST names a trained forest of the 8 LM-O objects to test with
+# instead of training one (SCALE=paper_cpu: models/forest_lmo_transfer.bin
+# unless LMO_FOREST is set, empty to train one). THREADS: frames estimated in parallel (default 1; the
 # results do not depend on it). Output: ${OUT:-experiment}/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scale="${SCALE:-small}"
+protocol="${PROTOCOL:-paper}"
 flags="configs/${scale}.flags"
 # train_tables sizes the forests' training tables, cnn_tables the CNN's and
 # test_tables the test's: all as many as configs/<scale>.flags says except
@@ -57,7 +58,7 @@ elif [[ "${scale}" == paper_cpu ]]; then
   train_tables=(--synth_num_scenes=150 --synth_images_per_scene=4)
   cnn_tables=(--synth_num_scenes=30 --synth_images_per_scene=4)
   test_tables=(--synth_num_scenes=10 --synth_images_per_scene=5)
-  if [[ "${PROTOCOL:-paper}" == same_objects ]]; then
+  if [[ "${protocol}" == same_objects ]]; then
     cnn_search=(--num_hypotheses=60 --inlier_num_refined=5
                 --inlier_max_steps=20)
   fi
@@ -81,7 +82,6 @@ done
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 start=$(date +%s)
 
-protocol="${PROTOCOL:-paper}"
 lmo_ids=1,5,6,8,9,10,11,12
 
 # The test side (Sec. 4.3, as the paper: another forest for testing): the 8

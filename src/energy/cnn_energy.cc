@@ -215,10 +215,9 @@ std::vector<double> CnnEnergy::EvaluateBatch(const Observation& observation,
   }
   const double n = static_cast<double>(networks_.size());
   for (double& energy : energies) energy /= n;
-  if (MeanBrachmannWeight(networks_) > 0.0) {
-    const std::vector<double> fixed = BrachmannTerm(observation, poses);
-    for (size_t k = 0; k < poses.size(); ++k) energies[k] += fixed[k];
-  }
+  // alpha E_B: zeros, without rendering, for the paper's energy.
+  const std::vector<double> fixed = BrachmannTerm(observation, poses);
+  for (size_t k = 0; k < poses.size(); ++k) energies[k] += fixed[k];
   return energies;
 }
 
