@@ -72,6 +72,12 @@ DEFINE_int32(synth_photo_boxes_per_scene, 0,
 DEFINE_double(synth_noise_sigma, 3.0, "RGB sensor noise, 0..255 units");
 DEFINE_double(synth_min_saturation_scale, 1.0,
               "colour saturation scaled by U(this, 1) per image");
+DEFINE_int32(synth_max_lights, 1,
+             "lights per image U{1..this} (at most 4), sharing the "
+             "diffuse strength");
+DEFINE_double(synth_light_color_spread, 0.0,
+              "each light's R, G, B in the ratio (1 + w, 1, 1 - w), "
+              "w ~ U(-this, this)");
 DEFINE_uint64(synth_seed, 1,
               "random seed; the output depends only on it and "
               "the flags");
@@ -168,6 +174,8 @@ int Run() {
   config.test.photo_boxes_per_scene = FLAGS_synth_photo_boxes_per_scene;
   config.color.noise_sigma = FLAGS_synth_noise_sigma;
   config.color.min_saturation_scale = FLAGS_synth_min_saturation_scale;
+  config.color.max_lights = FLAGS_synth_max_lights;
+  config.color.light_color_spread = FLAGS_synth_light_color_spread;
   config.num_threads = FLAGS_synth_num_threads;
   config.show_progress = true;
 

@@ -57,6 +57,14 @@ DEFINE_double(synth_noise_sigma, 3.0,
               "rendered colours: RGB sensor noise, 0..255 units");
 DEFINE_double(synth_min_saturation_scale, 1.0,
               "rendered colours: saturation scaled by U(this, 1)");
+DEFINE_int32(
+    synth_max_lights, 1,
+    "rendered colours: lights per image U{1..this} (at most 4), sharing the "
+    "diffuse strength");
+DEFINE_double(
+    synth_light_color_spread, 0.0,
+    "rendered colours: each light's R, G, B in the ratio (1 + w, 1, 1 - w), "
+    "w ~ U(-this, this)");
 DEFINE_double(depth_scale, 0.1, "stored uint16 * depth_scale = mm");
 DEFINE_uint64(seed, 1, "Random seed of the depth noise and the colours.");
 
@@ -117,6 +125,9 @@ int Run() {
   ColorNoiseConfig color;
   color.noise_sigma = FLAGS_synth_noise_sigma;
   color.min_saturation_scale = FLAGS_synth_min_saturation_scale;
+  color.max_lights = FLAGS_synth_max_lights;
+  color.light_color_spread = FLAGS_synth_light_color_spread;
+  ValidateLights(color);
   const KinectNoiseModel kinect{KinectNoiseConfig()};
   const Rng rng(FLAGS_seed);
   std::unique_ptr<Renderer> renderer;

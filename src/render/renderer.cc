@@ -54,15 +54,18 @@ void main() {
 }
 )";
 
+// The light arrays hold ShadingOptions::kMaxLights = 4 lights.
+static_assert(ShadingOptions::kMaxLights == 4);
 constexpr const char* kFragmentShader = R"(#version 330 core
 in vec3 object_point_mm;
 in vec3 camera_point_mm;
 in vec3 camera_normal;
 in vec3 vertex_color;
 uniform uint label;
-uniform vec3 towards_light;
-uniform float ambient;
-uniform float diffuse;
+uniform vec3 ambient;
+uniform int num_lights;
+uniform vec3 towards_light[4];
+uniform vec3 light_rgb[4];
 layout(location = 0) out vec4 out_object_coordinates;
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_label;
@@ -75,7 +78,10 @@ void main() {
   float length_n = length(n);
   n = length_n > 1e-12 ? n / length_n : -normalize(camera_point_mm);
   if (dot(n, camera_point_mm) > 0.0) n = -n;
-  float shade = ambient + diffuse * max(dot(n, towards_light), 0.0);
+  vec3 shade = ambient;
+  for (int k = 0; k < num_lights; ++k) {
+    shade += light_rgb[k] * max(dot(n, towards_light[k]), 0.0);
+  }
   out_color = vec4(clamp(vertex_color * shade, 0.0, 1.0), 1.0);
 }
 )";
@@ -219,9 +225,10 @@ struct Renderer::Impl {
   GLint model_view_location = -1;
   GLint projection_location = -1;
   GLint label_location = -1;
-  GLint towards_light_location = -1;
   GLint ambient_location = -1;
-  GLint diffuse_location = -1;
+  GLint num_lights_location = -1;
+  GLint towards_light_location = -1;
+  GLint light_rgb_location = -1;
   GLuint fbo = 0;
   // Object coordinates (RGBA32F), depth (R32F), label (R16UI), colour
   // (RGBA8), then the depth buffer.
@@ -304,9 +311,10 @@ struct Renderer::Impl {
     model_view_location = glGetUniformLocation(program, "model_view");
     projection_location = glGetUniformLocation(program, "projection");
     label_location = glGetUniformLocation(program, "label");
-    towards_light_location = glGetUniformLocation(program, "towards_light");
     ambient_location = glGetUniformLocation(program, "ambient");
-    diffuse_location = glGetUniformLocation(program, "diffuse");
+    num_lights_location = glGetUniformLocation(program, "num_lights");
+    towards_light_location = glGetUniformLocation(program, "towards_light");
+    light_rgb_location = glGetUniformLocation(program, "light_rgb");
   }
 
   void Release() {
@@ -363,12 +371,29 @@ RenderOutput Renderer::Impl::Draw(const Camera& camera,
       throw Error(message.str());
     }
   }
-  const Eigen::Vector3d light = shading.light_direction_camera.normalized();
-  if (!light.allFinite() || !std::isfinite(shading.ambient) ||
-      !std::isfinite(shading.diffuse)) {
-    throw Error(
-        "Renderer: invalid shading options (light direction zero or "
-        "not finite)");
+  if (static_cast<int>(shading.lights.size()) > ShadingOptions::kMaxLights) {
+    throw Error("Renderer: " + std::to_string(shading.lights.size()) +
+                " lights, at most " +
+                std::to_string(ShadingOptions::kMaxLights));
+  }
+  std::array<GLfloat, 3 * ShadingOptions::kMaxLights> towards_light{};
+  std::array<GLfloat, 3 * ShadingOptions::kMaxLights> light_rgb{};
+  for (size_t k = 0; k < shading.lights.size(); ++k) {
+    const Eigen::Vector3d& direction = shading.lights[k].direction_camera;
+    // Eigen normalises a zero vector to zero: test the norm itself.
+    if (!(direction.norm() > 0.0) || !direction.allFinite() ||
+        !shading.lights[k].rgb.allFinite()) {
+      throw Error("Renderer: light " + std::to_string(k) +
+                  " has a zero or non-finite direction or strength");
+    }
+    const Eigen::Vector3d l = direction.normalized();
+    for (int i = 0; i < 3; ++i) {
+      towards_light[3 * k + i] = static_cast<GLfloat>(l[i]);
+      light_rgb[3 * k + i] = static_cast<GLfloat>(shading.lights[k].rgb[i]);
+    }
+  }
+  if (!shading.ambient_rgb.allFinite()) {
+    throw Error("Renderer: the ambient term is not finite");
   }
 
   MakeCurrent();
@@ -391,9 +416,13 @@ RenderOutput Renderer::Impl::Draw(const Camera& camera,
   glUseProgram(program);
   const std::array<float, 16> projection = ProjectionMatrix(camera, window);
   glUniformMatrix4fv(projection_location, 1, GL_FALSE, projection.data());
-  glUniform3f(towards_light_location, light.x(), light.y(), light.z());
-  glUniform1f(ambient_location, shading.ambient);
-  glUniform1f(diffuse_location, shading.diffuse);
+  glUniform3f(ambient_location, shading.ambient_rgb.x(),
+              shading.ambient_rgb.y(), shading.ambient_rgb.z());
+  glUniform1i(num_lights_location, static_cast<GLint>(shading.lights.size()));
+  glUniform3fv(towards_light_location, ShadingOptions::kMaxLights,
+               towards_light.data());
+  glUniform3fv(light_rgb_location, ShadingOptions::kMaxLights,
+               light_rgb.data());
   for (const RenderObject& object : objects) {
     const GpuMesh& mesh = meshes[object.mesh_id];
     const std::array<float, 16> model_view = ModelViewMatrix(object.pose);

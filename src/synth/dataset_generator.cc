@@ -123,6 +123,7 @@ void CheckConfig(const GeneratorConfig& config) {
         config.color.min_saturation_scale <= 1.0)) {
     throw Error("GeneratorConfig: min_saturation_scale must lie in [0, 1]");
   }
+  ValidateLights(config.color);
 }
 
 // Renders the plans in parallel (one renderer per thread) and writes the

@@ -200,9 +200,8 @@ TEST(RendererTest, ShadingIsLambertPlusAmbientAndTwoSided) {
   const cv::Point centre(325, 242);
   auto shaded = [&](int mesh_id, const Eigen::Vector3d& light) {
     ShadingOptions shading;
-    shading.light_direction_camera = light;
-    shading.ambient = 0.3;
-    shading.diffuse = 0.5;
+    shading.ambient_rgb = Eigen::Vector3d::Constant(0.3);
+    shading.lights = {{light, Eigen::Vector3d::Constant(0.5)}};
     return renderer.Render(camera, {{mesh_id, pose, 1}}, shading)
         .color.at<cv::Vec3b>(centre);
   };
@@ -221,6 +220,73 @@ TEST(RendererTest, ShadingIsLambertPlusAmbientAndTwoSided) {
   // Without colours and normals: grey 0.7, normals from the triangles.
   const cv::Vec3b g = shaded(grey, Eigen::Vector3d(0, 0, -1));
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(g[k], 255 * 0.7 * 0.8, 1.0);
+}
+
+TEST(RendererTest, LightsAddUpPerChannel) {
+  const Camera camera = LmoCamera();
+  Renderer renderer(640, 480);
+  const int white = renderer.AddMesh(PlateMesh(
+      -20, -20, 20, 20, 0.0f, Eigen::Vector3f::Ones(), /*normal_z=*/-1.0f));
+  const Pose pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 500));
+  const cv::Point centre(325, 242);
+  // n = (0, 0, -1). A warm light 60 degrees off the normal (cos 0.5) and a
+  // cool one along it, over a bluish ambient term:
+  //   R = 0.1 + 0.6 * 0.5 + 0.2 = 0.6, G = 0.1 + 0.4 * 0.5 + 0.3 = 0.6,
+  //   B = 0.2 + 0.2 * 0.5 + 0.4 = 0.7.
+  ShadingOptions shading;
+  shading.ambient_rgb = Eigen::Vector3d(0.1, 0.1, 0.2);
+  shading.lights = {
+      {Eigen::Vector3d(std::sin(M_PI / 3), 0.0, -std::cos(M_PI / 3)),
+       Eigen::Vector3d(0.6, 0.4, 0.2)},
+      {Eigen::Vector3d(0, 0, -2), Eigen::Vector3d(0.2, 0.3, 0.4)}};
+  const cv::Vec3b c = renderer.Render(camera, {{white, pose, 1}}, shading)
+                          .color.at<cv::Vec3b>(centre);
+  EXPECT_NEAR(c[2], 255 * 0.6, 1.0);
+  EXPECT_NEAR(c[1], 255 * 0.6, 1.0);
+  EXPECT_NEAR(c[0], 255 * 0.7, 1.0);
+  // No lights: the ambient term alone.
+  shading.lights.clear();
+  const cv::Vec3b ambient = renderer.Render(camera, {{white, pose, 1}}, shading)
+                                .color.at<cv::Vec3b>(centre);
+  EXPECT_NEAR(ambient[2], 255 * 0.1, 1.0);
+  EXPECT_NEAR(ambient[0], 255 * 0.2, 1.0);
+  // The default is one white light at the camera: 0.4 + 0.6 = 1.
+  const cv::Vec3b lit =
+      renderer.Render(camera, {{white, pose, 1}}).color.at<cv::Vec3b>(centre);
+  EXPECT_EQ(lit, cv::Vec3b(255, 255, 255));
+}
+
+TEST(RendererTest, RefusesTooManyOrNonFiniteLights) {
+  Renderer renderer(320, 240);
+  const int mesh_id =
+      renderer.AddMesh(SphereMesh(Eigen::Vector3f::Zero(), 50, 8, 16));
+  const Pose pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 500));
+  const Camera camera(300, 300, 160, 120, 320, 240);
+  auto message = [&](const ShadingOptions& shading) {
+    try {
+      renderer.Render(camera, {{mesh_id, pose, 1}}, shading);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  ShadingOptions many;
+  many.lights.assign(ShadingOptions::kMaxLights + 1, DirectionalLight());
+  EXPECT_EQ(message(many), "Renderer: 5 lights, at most 4");
+  ShadingOptions zero;
+  zero.lights = {DirectionalLight(),
+                 {Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()}};
+  EXPECT_EQ(message(zero),
+            "Renderer: light 1 has a zero or non-finite direction or strength");
+  ShadingOptions nan_strength;
+  nan_strength.lights[0].rgb.y() = std::nan("");
+  EXPECT_EQ(message(nan_strength),
+            "Renderer: light 0 has a zero or non-finite direction or strength");
+  ShadingOptions nan_ambient;
+  nan_ambient.ambient_rgb.x() = std::nan("");
+  EXPECT_EQ(message(nan_ambient), "Renderer: the ambient term is not finite");
+  EXPECT_GT(CountNonZero16(renderer.Render(camera, {{mesh_id, pose, 1}}).label),
+            1000);
 }
 
 TEST(RendererTest, FrontMostObjectGivesLabelAndDepth) {

@@ -106,6 +106,20 @@ TEST_F(GenerateAppTest, UnknownSplitIsNamedAndExitsWithOne) {
   EXPECT_FALSE(fs::exists(output()));
 }
 
+TEST_F(GenerateAppTest, LightsOutOfRangeAreNamedAndExitWithOne) {
+  for (const char* flag :
+       {"--synth_max_lights=5", "--synth_light_color_spread=1"}) {
+    EXPECT_EQ(Run(flag), 1) << flag;
+    const std::string printed = ReadText(log());
+    EXPECT_NE(printed.find("posesynth_generate: ColorNoiseConfig: max_lights "
+                           "must lie in [1, 4] and light_color_spread in "
+                           "[0, 1)"),
+              std::string::npos)
+        << flag << ": " << printed;
+    EXPECT_FALSE(fs::exists(output()));
+  }
+}
+
 TEST_F(GenerateAppTest, FlagValueOfTheWrongTypeIsNamedAndExitsWithOne) {
   EXPECT_EQ(Run("--synth_num_scenes=many"), 1);
   const std::string printed = ReadText(log());

@@ -52,15 +52,24 @@ struct RenderObject {
   uint16_t label = 1;
 };
 
-// Shaded colour = vertex colour * (ambient + diffuse * max(0, n . l)), clamped
-// to [0, 1], with n the surface normal in the camera frame turned to face the
-// camera (surfaces are two-sided) and l = light_direction_camera normalised.
+// One directional light: the direction from the surface towards it, in the
+// camera frame (normalised by the renderer), and its diffuse strength per
+// channel (R, G, B): unequal channels give a coloured light.
+struct DirectionalLight {
+  Eigen::Vector3d direction_camera = Eigen::Vector3d(0, 0, -1);
+  Eigen::Vector3d rgb = Eigen::Vector3d::Constant(0.6);
+};
+
+// Shaded colour, per channel c of R, G, B:
+//   colour_c = vertex_c * (ambient_c + sum_k rgb_kc max(0, n . l_k)),
+// clamped to [0, 1], with n the surface normal in the camera frame turned to
+// face the camera (surfaces are two-sided) and l_k the lights' directions.
+// The default is one white light at the camera (camera z points into the
+// scene) over a white ambient term.
 struct ShadingOptions {
-  // From the surface towards the light, in the camera frame; the default is
-  // a light at the camera (camera z points into the scene).
-  Eigen::Vector3d light_direction_camera = Eigen::Vector3d(0, 0, -1);
-  double ambient = 0.4;
-  double diffuse = 0.6;
+  static constexpr int kMaxLights = 4;
+  Eigen::Vector3d ambient_rgb = Eigen::Vector3d::Constant(0.4);
+  std::vector<DirectionalLight> lights = {DirectionalLight()};
 };
 
 // An off-screen OSMesa (llvmpipe) renderer: an OpenGL 3.3+ core context with
