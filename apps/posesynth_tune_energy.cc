@@ -53,6 +53,7 @@ const std::vector<double> kMinProbabilities = {0.001, 0.01, 0.1};
 // The three terms of one hypothesis at every threshold of the grid.
 struct HypothesisTerms {
   std::vector<double> depth, coordinate, probability;
+  double flags_energy = 0.0;  // E under the flags' own settings
   bool correct = false;
 };
 
@@ -118,6 +119,7 @@ int Run() {
               energy.ComputeResiduals(observation, pose);
           HypothesisTerms t;
           t.correct = errors.at(instance.obj_id).IsCorrect(pose, instance.pose);
+          t.flags_energy = BrachmannEnergy::Combine(residuals, energy_config);
           BrachmannEnergyConfig c = energy_config;
           double depth, coordinate, probability;
           for (size_t i = 0; i < kDepthThresholdsMm.size(); ++i) {
@@ -178,6 +180,18 @@ int Run() {
     }
   }
   CHECK(!results.empty()) << "the grid of settings is empty";
+  int flags_correct = 0;
+  for (const std::vector<HypothesisTerms>& terms : instances) {
+    double best = 1e300;
+    bool best_correct = false;
+    for (const HypothesisTerms& t : terms) {
+      if (t.flags_energy < best) {
+        best = t.flags_energy;
+        best_correct = t.correct;
+      }
+    }
+    flags_correct += best_correct;
+  }
   std::stable_sort(
       results.begin(), results.end(),
       [](const Result& a, const Result& b) { return a.percent > b.percent; });
@@ -191,6 +205,13 @@ int Run() {
                 r.coordinate_weight, r.probability_weight, r.depth_mm,
                 r.coordinate_mm, r.min_probability);
   }
+  std::printf(
+      "the flags' own settings (lambda %g / %g / %g, tau %g / %g mm, p_min "
+      "%g): %.1f%%\n",
+      energy_config.depth_weight, energy_config.coordinate_weight,
+      energy_config.probability_weight, energy_config.depth_threshold_mm,
+      energy_config.coordinate_threshold_mm, energy_config.min_probability,
+      100.0 * flags_correct / instances.size());
   const Result& best = results.front();
   std::printf(
       "\nbest (for configs/paper.flags):\n--brachmann_depth_weight=1\n"

@@ -79,7 +79,7 @@ endforeach()
 
 if(TARGET posesynth_estimate_tests AND TARGET app_posesynth_ablate)
   add_dependencies(posesynth_estimate_tests app_posesynth_ablate
-                   app_posesynth_estimate)
+                   app_posesynth_estimate app_posesynth_tune_energy)
 endif()
 if(TARGET posesynth_estimate_tests AND TARGET example_estimate_one_frame)
   add_dependencies(posesynth_estimate_tests example_estimate_one_frame)
