@@ -3,7 +3,8 @@
 // ground truth: the annotated models at their poses on a plane fitted under
 // them, before a wall, measured by the Kinect model (synth/stand_in_depth.h).
 // Writes a BOP dataset (the frames' colour, the objects re-rendered over it,
-// or one grey; the stand-in depth, the ground truth, the models) on which
+// or one grey; the stand-in depth, the visible masks of the annotated objects
+// in that geometry, the ground truth, the models) on which
 // posesynth_estimate and posesynth_eval run as on any other. For measurement
 // only: the geometry is idealised, so what fails there fails through the
 // colour (docs/transfer.md).
@@ -77,6 +78,15 @@ std::string ImagePath(const std::string& dir, int im_id) {
   char name[32];
   std::snprintf(name, sizeof(name), "/%06d.png", im_id);
   return dir + name;
+}
+
+// BOP's visible mask of annotation gt_index: mask_visib/IMID_GTINDEX.png.
+std::string MaskVisibPath(const std::string& scene_dir, int im_id,
+                          int gt_index) {
+  char name[48];
+  std::snprintf(name, sizeof(name), "/mask_visib/%06d_%06d.png", im_id,
+                gt_index);
+  return scene_dir + name;
 }
 
 std::string SceneDir(const std::string& root, const std::string& split,
@@ -213,6 +223,17 @@ int Run() {
       WriteColorImage(ImagePath(scene_dir + "/rgb", im_id), rgb);
       WriteDepthImage(ImagePath(scene_dir + "/depth", im_id), depth_mm,
                       FLAGS_depth_scale);
+      // Each annotated object where it is front-most among the annotated
+      // objects, the plane and the wall. The frame's other clutter is not
+      // modelled: where it hides an object, the mask still holds the object.
+      const cv::Mat labels = renderer->Render(frame.camera, objects).label;
+      for (size_t k = 0; k < frame.gt.size(); ++k) {
+        cv::Mat visible;
+        cv::compare(labels, cv::Scalar(static_cast<double>(k + 1)), visible,
+                    cv::CMP_EQ);
+        WriteMaskImage(MaskVisibPath(scene_dir, im_id, static_cast<int>(k)),
+                       visible);
+      }
       gt[im_id] = frame.gt;
       gt_info[im_id] = frame.gt_info;
       CameraRecord camera;

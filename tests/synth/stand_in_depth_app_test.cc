@@ -1,6 +1,7 @@
 // End-to-end: the posesynth_stand_in_depth program on the bundled LM-O
 // frames (colour only). It writes a BOP dataset that reads back with the
-// frames' colour and ground truth, a depth image per frame, and the models;
+// frames' colour and ground truth, a depth image per frame, visible masks,
+// and the models;
 // the same seed gives the same files; each bad input ends it with exit code
 // 1 and a message naming the flag or file and the problem.
 #include <gtest/gtest.h>
@@ -69,7 +70,22 @@ TEST_F(StandInDepthAppTest, WritesADatasetWithTheFramesAndADepthEach) {
                       .norm(),
                   1e-3);
       }
-      EXPECT_EQ(after.gt_info.size(), before.gt_info.size());
+      ASSERT_EQ(after.gt_info.size(), before.gt_info.size());
+      // A visible mask per annotation, disjoint; the stand-in hides an
+      // object only behind the annotated objects, the plane and the wall,
+      // so it shows at least about what the real frame shows (BOP's
+      // px_count_visib, which the real clutter lowers).
+      cv::Mat covered(after.rgb.size(), CV_8UC1, cv::Scalar(0));
+      for (size_t k = 0; k < after.gt.size(); ++k) {
+        const cv::Mat mask = written.LoadMaskVisib(
+            "test", scene_id, im_id, static_cast<int>(k), after.rgb.size());
+        const int visible_px = cv::countNonZero(mask);
+        EXPECT_GE(visible_px, 0.8 * before.gt_info[k].px_count_visib)
+            << "object " << after.gt[k].obj_id << " in image " << im_id;
+        EXPECT_EQ(cv::countNonZero(mask & covered), 0)
+            << "object " << after.gt[k].obj_id << " in image " << im_id;
+        covered |= mask;
+      }
       // The plane fills a fifth of the lowest view (image 499, about 10
       // degrees above the table) and more of the others; depths in the
       // Kinect's range, and every object's centre at about its own depth or
