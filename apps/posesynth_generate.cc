@@ -62,6 +62,9 @@ DEFINE_double(synth_min_texture_mm, 200.0, "smallest side of a photo, mm");
 DEFINE_double(synth_max_texture_mm, 1200.0, "largest side of a photo, mm");
 DEFINE_double(synth_min_texture_albedo, 1.0,
               "a photo surface reflects U(this, 1) of its photograph");
+DEFINE_double(synth_object_color_gain_sigma, 0.0,
+              "each mesh-coloured surface's colour is scaled per image and "
+              "channel by exp(N(0, this)); 0: untinted");
 DEFINE_int32(synth_walls_per_scene, 0, "test, with photos: walls per table");
 DEFINE_double(synth_min_wall_distance_mm, 1500.0,
               "test: nearest wall to the table's centre");
@@ -168,6 +171,7 @@ int Run() {
   config.min_texture_mm = FLAGS_synth_min_texture_mm;
   config.max_texture_mm = FLAGS_synth_max_texture_mm;
   config.min_texture_albedo = FLAGS_synth_min_texture_albedo;
+  config.object_color_gain_sigma = FLAGS_synth_object_color_gain_sigma;
   config.test.walls_per_scene = FLAGS_synth_walls_per_scene;
   config.test.min_wall_distance_mm = FLAGS_synth_min_wall_distance_mm;
   config.test.max_wall_distance_mm = FLAGS_synth_max_wall_distance_mm;

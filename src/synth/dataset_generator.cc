@@ -123,6 +123,10 @@ void CheckConfig(const GeneratorConfig& config) {
         config.color.min_saturation_scale <= 1.0)) {
     throw Error("GeneratorConfig: min_saturation_scale must lie in [0, 1]");
   }
+  if (!(config.object_color_gain_sigma >= 0.0 &&
+        config.object_color_gain_sigma <= 1.0)) {
+    throw Error("GeneratorConfig: object_color_gain_sigma must lie in [0, 1]");
+  }
   ValidateLights(config.color);
 }
 

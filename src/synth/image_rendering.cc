@@ -71,6 +71,26 @@ std::string MaskName(const std::string& dir, int im_id, int instance) {
   return dir + name;
 }
 
+// Scales the colour of every placement that shows its mesh's own colours
+// by a gain per channel, g_c = exp(N(0, sigma)). Shading is linear in the
+// vertex colour, so this is the render of vertex colours scaled by g.
+void TintMeshColors(const ImagePlan& plan, const cv::Mat& label, double sigma,
+                    Rng& rng, cv::Mat* color) {
+  for (const Placement& p : plan.placements) {
+    if (p.texture >= 0) continue;
+    cv::Scalar gain;
+    for (int c = 0; c < 3; ++c) gain[c] = std::exp(rng.Gaussian(0.0, sigma));
+    const cv::Mat mask = label == p.label;
+    const cv::Rect box = cv::boundingRect(mask);
+    if (box.empty()) continue;
+    cv::Mat tinted;
+    (*color)(box).convertTo(tinted, CV_32FC3);
+    cv::multiply(tinted, gain, tinted);
+    tinted.convertTo(tinted, CV_8UC3);  // rounded, clamped to 0..255
+    tinted.copyTo((*color)(box), mask(box));
+  }
+}
+
 }  // namespace
 
 std::string SceneDir(const std::string& root, const std::string& split,
@@ -111,8 +131,8 @@ ImageRecord RenderImage(const GeneratorConfig& config,
     depth_mm.setTo(0.0f, depth_mm > config.kinect.max_range_mm);
   }
 
-  // Colour: rendered surfaces (photographs on the white ones) over a
-  // random backdrop, then the sensor.
+  // Colour: rendered surfaces (photographs on the white ones, the others
+  // tinted) over a random backdrop, then the sensor.
   for (const Placement& p : plan.placements) {
     if (p.texture < 0) continue;
     library.textures->Apply(p.texture, p.texture_mm, p.albedo,
@@ -123,6 +143,10 @@ ImageRecord RenderImage(const GeneratorConfig& config,
                     ? library.textures->RandomBackdrop(camera.width(),
                                                        camera.height(), rng)
                     : RandomBackdrop(camera.width(), camera.height(), rng);
+  if (config.object_color_gain_sigma > 0) {
+    TintMeshColors(plan, scene.label, config.object_color_gain_sigma, rng,
+                   &scene.color);
+  }
   scene.color.copyTo(rgb, scene.depth_mm > 0);
   if (config.color_noise) rgb = ApplyColorNoise(rgb, config.color, rng);
   WriteColorImage(ImageName(scene_dir + "/rgb", plan.im_id), rgb);

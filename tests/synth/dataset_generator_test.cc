@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -297,6 +298,82 @@ TEST(DatasetGenerator,
   EXPECT_EQ(Files(root), Files(again));
 }
 
+TEST(DatasetGenerator, ObjectColourGainsTintEachObjectAndNothingElse) {
+  GeneratorConfig config = TinyConfig();
+  config.num_scenes = 1;
+  config.images_per_scene = 1;
+  config.color_noise = false;
+  config.depth_noise = false;
+  const std::string plain_root = OutputDir("untinted");
+  GenerateTestSplit(config, plain_root, Rng(5));
+  config.object_color_gain_sigma = 0.5;
+  const std::string tinted_root = OutputDir("tinted");
+  GenerateTestSplit(config, tinted_root, Rng(5));
+  // The gains are drawn after everything else: depth, masks and ground
+  // truth stay those of the untinted images.
+  std::map<std::string, std::string> plain = Files(plain_root);
+  std::map<std::string, std::string> tinted = Files(tinted_root);
+  const std::string rgb_name = "test/000000/rgb/000000.png";
+  EXPECT_NE(plain.at(rgb_name), tinted.at(rgb_name));
+  plain.erase(rgb_name);
+  tinted.erase(rgb_name);
+  EXPECT_EQ(plain, tinted);
+
+  const Frame before = BopDataset(plain_root).LoadFrame("test", 0, 0);
+  const Frame after = BopDataset(tinted_root).LoadFrame("test", 0, 0);
+  ASSERT_EQ(before.gt.size(), 4u);
+  // Each object's pixels are its untinted pixels times one gain per
+  // channel (up to rounding and clamping); the gains differ between
+  // objects.
+  std::vector<cv::Vec3d> gains;
+  for (size_t k = 0; k < before.gt.size(); ++k) {
+    const cv::Mat mask = BopDataset(plain_root)
+                             .LoadMaskVisib("test", 0, 0, static_cast<int>(k),
+                                            before.rgb.size());
+    cv::Vec3d sum_before(0, 0, 0), sum_after(0, 0, 0);
+    std::vector<std::pair<cv::Vec3b, cv::Vec3b>> pixels;
+    for (int y = 0; y < mask.rows; ++y) {
+      for (int x = 0; x < mask.cols; ++x) {
+        if (!mask.at<uint8_t>(y, x)) continue;
+        const cv::Vec3b b = before.rgb.at<cv::Vec3b>(y, x);
+        const cv::Vec3b a = after.rgb.at<cv::Vec3b>(y, x);
+        pixels.push_back({b, a});
+        for (int c = 0; c < 3; ++c) {
+          sum_before[c] += b[c];
+          sum_after[c] += a[c];
+        }
+      }
+    }
+    ASSERT_GT(pixels.size(), 20u) << "object " << before.gt[k].obj_id;
+    cv::Vec3d gain;
+    for (int c = 0; c < 3; ++c) gain[c] = sum_after[c] / sum_before[c];
+    int off = 0;
+    for (const auto& [b, a] : pixels) {
+      for (int c = 0; c < 3; ++c) {
+        if (a[c] == 255) continue;  // clamped
+        off += std::abs(a[c] - gain[c] * b[c]) > 1.0 + 0.05 * b[c];
+      }
+    }
+    EXPECT_LT(off, 0.02 * 3 * pixels.size())
+        << "object " << before.gt[k].obj_id << " gains " << gain;
+    gains.push_back(gain);
+  }
+  double largest_difference = 0;
+  for (size_t k = 1; k < gains.size(); ++k) {
+    largest_difference =
+        std::max(largest_difference, cv::norm(gains[k] - gains[0]));
+  }
+  EXPECT_GT(largest_difference, 0.2);
+  // Outside the mesh-coloured surfaces nothing changes: the pixels without
+  // depth show the backdrop, the same in both.
+  const cv::Mat no_depth = before.depth_mm == 0;
+  cv::Mat difference;
+  cv::absdiff(before.rgb, after.rgb, difference);
+  cv::Mat changed;
+  cv::cvtColor(difference, changed, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(cv::countNonZero(changed & no_depth), 0);
+}
+
 TEST(DatasetGenerator, RejectsBadSettings) {
   GeneratorConfig config = TinyConfig();
   config.obj_ids = {99};
@@ -310,6 +387,12 @@ TEST(DatasetGenerator, RejectsBadSettings) {
   config = TinyConfig();
   config.color.min_saturation_scale = 1.5;
   EXPECT_THROW(GenerateTestSplit(config, OutputDir("bad"), Rng(1)), Error);
+  for (const double sigma : {-0.1, 1.5, std::nan("")}) {
+    config = TinyConfig();
+    config.object_color_gain_sigma = sigma;
+    EXPECT_THROW(GenerateTestSplit(config, OutputDir("bad"), Rng(1)), Error)
+        << sigma;
+  }
   config = TinyConfig();
   config.models_root = "/nonexistent";
   EXPECT_THROW(GenerateTrainSplit(config, OutputDir("bad"), Rng(1)), Error);

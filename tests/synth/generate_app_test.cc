@@ -120,6 +120,16 @@ TEST_F(GenerateAppTest, LightsOutOfRangeAreNamedAndExitWithOne) {
   }
 }
 
+TEST_F(GenerateAppTest, ObjectColourGainOutOfRangeIsNamedAndExitsWithOne) {
+  EXPECT_EQ(Run("--synth_object_color_gain_sigma=2"), 1);
+  const std::string printed = ReadText(log());
+  EXPECT_NE(printed.find("posesynth_generate: GeneratorConfig: "
+                         "object_color_gain_sigma must lie in [0, 1]"),
+            std::string::npos)
+      << printed;
+  EXPECT_FALSE(fs::exists(output()));
+}
+
 TEST_F(GenerateAppTest, FlagValueOfTheWrongTypeIsNamedAndExitsWithOne) {
   EXPECT_EQ(Run("--synth_num_scenes=many"), 1);
   const std::string printed = ReadText(log());

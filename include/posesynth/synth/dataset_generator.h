@@ -80,6 +80,11 @@ struct GeneratorConfig {
   // Each textured surface reflects U(min_texture_albedo, 1) of its
   // photograph: photographs are exposed brighter than most rooms.
   double min_texture_albedo = 1.0;
+  // The scanned models' vertex colours are one camera's record of the
+  // objects; another camera sees each object in its own tint. Each surface
+  // with its mesh's own colours has them scaled, per image and per channel,
+  // by exp(N(0, sigma)); 0: drawn not at all (earlier datasets unchanged).
+  double object_color_gain_sigma = 0.0;
   // Meshes are decimated to at most this many triangles for rendering
   // (0: full meshes). Poses and masks then refer to the decimated surface.
   int max_render_triangles = 0;
