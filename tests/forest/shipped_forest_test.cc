@@ -1,4 +1,4 @@
-// The LM-O forest shipped in models/ (models/README.md) loads, is for the 8
+// Each LM-O forest shipped in models/ (models/README.md) loads, is for the 8
 // LM-O objects, and on the bundled real LM-O colour frames, given a
 // stand-in depth by posesynth_stand_in_depth, finds each object: its
 // visible pixels have a higher mean object probability than the pixels
@@ -22,14 +22,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kForest =
-    POSESYNTH_SOURCE_DIR "/models/forest_lmo_transfer.bin";
 const std::string kLmoRoot = POSESYNTH_SOURCE_DIR "/data/lmo";
 const std::string kStandInApp =
     POSESYNTH_BINARY_DIR "/posesynth_stand_in_depth";
 
-TEST(ShippedForest, IsForTheEightLmoObjects) {
-  const Forest forest = Forest::Load(kForest);
+class ShippedForest : public ::testing::TestWithParam<std::string> {
+ protected:
+  static Forest Load() {
+    return Forest::Load(POSESYNTH_SOURCE_DIR "/models/" + GetParam());
+  }
+};
+
+TEST_P(ShippedForest, IsForTheEightLmoObjects) {
+  const Forest forest = Load();
   std::vector<int> obj_ids;
   for (const ForestObject& object : forest.objects()) {
     obj_ids.push_back(object.obj_id);
@@ -38,8 +43,9 @@ TEST(ShippedForest, IsForTheEightLmoObjects) {
   EXPECT_EQ(forest.trees().size(), 3u);
 }
 
-TEST(ShippedForest, FindsTheObjectsOfRealColourFramesOnAStandInDepth) {
-  const std::string dir = testing::ProcessTestDir("shipped_forest_test");
+TEST_P(ShippedForest, FindsTheObjectsOfRealColourFramesOnAStandInDepth) {
+  const std::string dir =
+      testing::ProcessTestDir("shipped_forest_test_" + GetParam());
   fs::remove_all(dir);
   const std::string log = dir + ".log";
   ASSERT_EQ(
@@ -48,7 +54,7 @@ TEST(ShippedForest, FindsTheObjectsOfRealColourFramesOnAStandInDepth) {
       0)
       << testing::ReadText(log);
   const BopDataset dataset(dir);
-  const Forest forest = Forest::Load(kForest);
+  const Forest forest = Load();
   std::unique_ptr<Renderer> renderer;
   std::map<int, int> mesh_ids;
   int instances = 0, separated = 0;
@@ -90,6 +96,14 @@ TEST(ShippedForest, FindsTheObjectsOfRealColourFramesOnAStandInDepth) {
   EXPECT_GE(instances, 20);
   EXPECT_EQ(separated, instances);
 }
+
+// The forest of the CNN energies and the one for real frames.
+INSTANTIATE_TEST_SUITE_P(Models, ShippedForest,
+                         ::testing::Values("forest_lmo_transfer.bin",
+                                           "forest_lmo_tinted.bin"),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param.substr(0, info.param.find('.'));
+                         });
 
 }  // namespace
 }  // namespace posesynth
