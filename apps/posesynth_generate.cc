@@ -73,6 +73,10 @@ DEFINE_double(synth_max_wall_distance_mm, 3000.0,
 DEFINE_int32(synth_photo_boxes_per_scene, 0,
              "test, with photos: photo-covered boxes (40-450 mm) per table");
 DEFINE_double(synth_noise_sigma, 3.0, "RGB sensor noise, 0..255 units");
+DEFINE_bool(synth_projector_covers_view, false,
+            "the Kinect model's projector lights the camera's whole view (as "
+            "the real one); false: no depth in a band fx b / z px wide at the "
+            "left edge, as in earlier datasets");
 DEFINE_double(synth_min_saturation_scale, 1.0,
               "colour saturation scaled by U(this, 1) per image");
 DEFINE_int32(synth_max_lights, 1,
@@ -177,6 +181,7 @@ int Run() {
   config.test.max_wall_distance_mm = FLAGS_synth_max_wall_distance_mm;
   config.test.photo_boxes_per_scene = FLAGS_synth_photo_boxes_per_scene;
   config.color.noise_sigma = FLAGS_synth_noise_sigma;
+  config.kinect.projector_covers_view = FLAGS_synth_projector_covers_view;
   config.color.min_saturation_scale = FLAGS_synth_min_saturation_scale;
   config.color.max_lights = FLAGS_synth_max_lights;
   config.color.light_color_spread = FLAGS_synth_light_color_spread;

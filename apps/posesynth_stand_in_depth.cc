@@ -66,6 +66,10 @@ DEFINE_double(
     synth_light_color_spread, 0.0,
     "rendered colours: each light's R, G, B in the ratio (1 + w, 1, 1 - w), "
     "w ~ U(-this, this)");
+DEFINE_bool(synth_projector_covers_view, false,
+            "the Kinect model's projector lights the camera's whole view (as "
+            "the real one); false: no depth in a band fx b / z px wide at the "
+            "left edge, as in earlier stand-in sets");
 DEFINE_double(depth_scale, 0.1, "stored uint16 * depth_scale = mm");
 DEFINE_uint64(seed, 1, "Random seed of the depth noise and the colours.");
 
@@ -138,7 +142,9 @@ int Run() {
   color.max_lights = FLAGS_synth_max_lights;
   color.light_color_spread = FLAGS_synth_light_color_spread;
   ValidateLights(color);
-  const KinectNoiseModel kinect{KinectNoiseConfig()};
+  KinectNoiseConfig kinect_config;
+  kinect_config.projector_covers_view = FLAGS_synth_projector_covers_view;
+  const KinectNoiseModel kinect(kinect_config);
   const Rng rng(FLAGS_seed);
   std::unique_ptr<Renderer> renderer;
   std::map<int, int> mesh_ids;  // obj_id -> renderer mesh; -1: the plane

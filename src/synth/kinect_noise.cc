@@ -77,7 +77,9 @@ cv::Mat KinectNoiseModel::ShadowMask(const cv::Mat& depth_mm,
       const double u = x - camera.fx() * config_.baseline_mm / z;
       const int iu = static_cast<int>(std::lround(u));
       if (iu < 0 || iu >= depth_mm.cols) {
-        out[x] = 255;  // outside the projector's field of view
+        // Beyond the rendered projector view: lit, or outside a projector
+        // of the camera's field of view.
+        if (!config_.projector_covers_view) out[x] = 255;
         continue;
       }
       const double zp = projector_depth_mm.at<float>(y, iu);

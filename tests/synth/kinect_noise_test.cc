@@ -184,6 +184,31 @@ TEST(KinectNoiseModel, ProjectorShadowLiesLeftOfABox) {
   EXPECT_EQ(holes_right, 0);
 }
 
+TEST(KinectNoiseModel, TheProjectorsFieldOfViewDecidesTheLeftBand) {
+  // A wall 1000 mm away, facing the camera: nothing casts a shadow on it,
+  // so only the projector's field of view can leave pixels unlit.
+  const Camera camera = KinectCamera(320, 240);
+  const cv::Mat wall = PlaneDepth(camera, 1000.0, Eigen::Vector3d::UnitZ());
+  const double band_px = camera.fx() * 75.0 / 1000.0;
+  // A projector of the camera's field of view, shifted by the baseline,
+  // misses the columns left of fx b / z.
+  const cv::Mat narrow =
+      KinectNoiseModel(NoDropout()).ShadowMask(wall, wall, camera);
+  for (int y = 0; y < wall.rows; y += 40) {
+    for (int x = 0; x < wall.cols; ++x) {
+      if (std::abs(x - band_px) < 1.0) continue;  // rounding at the border
+      EXPECT_EQ(narrow.at<uint8_t>(y, x) != 0, x < band_px)
+          << "row " << y << " column " << x;
+    }
+  }
+  // One that covers the camera's view lights the whole wall.
+  KinectNoiseConfig wide = NoDropout();
+  wide.projector_covers_view = true;
+  EXPECT_EQ(
+      cv::countNonZero(KinectNoiseModel(wide).ShadowMask(wall, wall, camera)),
+      0);
+}
+
 TEST(KinectNoiseModel, RejectsImagesOfTheWrongSize) {
   const KinectNoiseModel model{KinectNoiseConfig()};
   const Camera camera = KinectCamera(160, 120);

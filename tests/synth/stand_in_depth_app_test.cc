@@ -156,6 +156,27 @@ TEST_F(StandInDepthAppTest, DepthShiftMovesTheDepthImageToTheRight) {
   EXPECT_GT(cv::countNonZero(base), 0);
 }
 
+TEST_F(StandInDepthAppTest, AProjectorCoveringTheViewGivesTheLeftEdgeDepth) {
+  for (const char* covers : {"false", "true"}) {
+    ASSERT_EQ(Run("--dataset=" + kLmoRoot + " --output_dir=" + dir_ + "/" +
+                      covers + " --synth_projector_covers_view=" + covers,
+                  dir_ + "/log.txt"),
+              0)
+        << ReadText(dir_ + "/log.txt");
+  }
+  // Image 8 sees the plane and the wall at 0.9-2 m: a projector of the
+  // camera's field of view misses the 20 leftmost columns (fx b / z >= 21
+  // px up to 2 m); the Kinect's lights most of them.
+  const cv::Mat narrow =
+      BopDataset(dir_ + "/false").LoadFrame("test", 2, 8).depth_mm;
+  const cv::Mat wide =
+      BopDataset(dir_ + "/true").LoadFrame("test", 2, 8).depth_mm;
+  const cv::Mat left_narrow = narrow.colRange(0, 20) > 0;
+  const cv::Mat left_wide = wide.colRange(0, 20) > 0;
+  EXPECT_EQ(cv::countNonZero(left_narrow), 0);
+  EXPECT_GT(cv::countNonZero(left_wide), 0.9 * left_wide.total());
+}
+
 TEST_F(StandInDepthAppTest, FlatColoursAreOneGrey) {
   const std::string out = dir_ + "/out";
   ASSERT_EQ(Run("--dataset=" + kLmoRoot + " --output_dir=" + out +

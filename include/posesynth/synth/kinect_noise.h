@@ -31,6 +31,13 @@ struct KinectNoiseConfig {
   // is nearer than the point by more than this tolerance.
   double shadow_tolerance_mm = 3.0;
   double shadow_tolerance_fraction = 0.01;
+  // Whether the projector lights the camera's whole view, as the Kinect's
+  // does: LM-O's real depth holds 99.7% of the ape's pixels 7 px from the
+  // left edge (docs/transfer.md). false, the model of earlier datasets,
+  // gives the projector the camera's field of view shifted by the
+  // baseline: no depth in a band fx baseline / z px wide at the left edge
+  // (43 px at 1 m).
+  bool projector_covers_view = false;
   // Grazing angles: depth goes missing with a probability rising linearly
   // from 0 at grazing_start_deg to 1 at grazing_end_deg (angle between the
   // surface normal and the viewing ray).
