@@ -84,15 +84,6 @@ std::string ImagePath(const std::string& dir, int im_id) {
   return dir + name;
 }
 
-// BOP's visible mask of annotation gt_index: mask_visib/IMID_GTINDEX.png.
-std::string MaskVisibPath(const std::string& scene_dir, int im_id,
-                          int gt_index) {
-  char name[48];
-  std::snprintf(name, sizeof(name), "/mask_visib/%06d_%06d.png", im_id,
-                gt_index);
-  return scene_dir + name;
-}
-
 std::string SceneDir(const std::string& root, const std::string& split,
                      int scene_id) {
   char name[16];
@@ -210,8 +201,9 @@ int Run() {
 
       Rng image_rng = rng.Fork(1 + static_cast<uint64_t>(scene_id) * 1000000 +
                                static_cast<uint64_t>(im_id));
-      cv::Mat depth_mm = RenderStandInDepth(*renderer, frame.camera, objects,
-                                            kinect, image_rng);
+      const StandInRender stand_in = RenderStandInDepth(
+          *renderer, frame.camera, objects, kinect, image_rng);
+      cv::Mat depth_mm = stand_in.depth_mm;
       if (FLAGS_depth_shift_px != 0) {
         const cv::Mat shift =
             (cv::Mat_<double>(2, 3) << 1, 0, FLAGS_depth_shift_px, 0, 1, 0);
@@ -232,12 +224,13 @@ int Run() {
       // Each annotated object where it is front-most among the annotated
       // objects, the plane and the wall. The frame's other clutter is not
       // modelled: where it hides an object, the mask still holds the object.
-      const cv::Mat labels = renderer->Render(frame.camera, objects).label;
+      const BopDataset written(FLAGS_output_dir);
       for (size_t k = 0; k < frame.gt.size(); ++k) {
         cv::Mat visible;
-        cv::compare(labels, cv::Scalar(static_cast<double>(k + 1)), visible,
-                    cv::CMP_EQ);
-        WriteMaskImage(MaskVisibPath(scene_dir, im_id, static_cast<int>(k)),
+        cv::compare(stand_in.label, cv::Scalar(static_cast<double>(k + 1)),
+                    visible, cv::CMP_EQ);
+        WriteMaskImage(written.MaskVisibPath(FLAGS_split, scene_id, im_id,
+                                             static_cast<int>(k)),
                        visible);
       }
       gt[im_id] = frame.gt;

@@ -88,19 +88,21 @@ std::optional<Pose> BackWallPose(const SupportPlane& plane, double distance_mm,
               plane.center_mm - distance_mm * z + 0.5 * side_mm * plane.normal);
 }
 
-cv::Mat RenderStandInDepth(Renderer& renderer, const Camera& camera,
-                           const std::vector<RenderObject>& objects,
-                           const KinectNoiseModel& kinect, Rng& rng) {
-  const cv::Mat depth_mm = renderer.Render(camera, objects).depth_mm;
+StandInRender RenderStandInDepth(Renderer& renderer, const Camera& camera,
+                                 const std::vector<RenderObject>& objects,
+                                 const KinectNoiseModel& kinect, Rng& rng) {
+  const RenderOutput seen = renderer.Render(camera, objects);
+  const cv::Mat& depth_mm = seen.depth_mm;
   std::vector<RenderObject> from_projector = objects;
   for (RenderObject& o : from_projector) {
     o.pose = kinect.ProjectorFromCamera() * o.pose;
   }
   const cv::Mat projector_depth_mm =
       renderer.Render(camera, from_projector).depth_mm;
-  return kinect.Apply(depth_mm,
-                      kinect.ShadowMask(depth_mm, projector_depth_mm, camera),
-                      camera, rng);
+  return {kinect.Apply(depth_mm,
+                       kinect.ShadowMask(depth_mm, projector_depth_mm, camera),
+                       camera, rng),
+          seen.label};
 }
 
 }  // namespace posesynth

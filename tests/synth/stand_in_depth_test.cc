@@ -158,10 +158,15 @@ TEST(RenderStandInDepth, MeasuresThePlaneAndTheObjectOnIt) {
   KinectNoiseConfig config;
   config.dropout_probability = 0.0;
   const KinectNoiseModel kinect(config);
-  const cv::Mat depth = RenderStandInDepth(
+  const StandInRender stand_in = RenderStandInDepth(
       renderer, camera,
       {{plane_mesh, SupportPlanePose(plane), 1}, {box_mesh, box_pose, 2}},
       kinect, rng);
+  const cv::Mat& depth = stand_in.depth_mm;
+  // The labels are the camera's render: the box in the middle, the plane
+  // around it.
+  EXPECT_EQ(stand_in.label.at<uint16_t>(60, 80), 2);
+  EXPECT_EQ(stand_in.label.at<uint16_t>(60, 150), 1);
   ASSERT_EQ(depth.type(), CV_32FC1);
   ASSERT_EQ(depth.size(), cv::Size(160, 120));
   const double plane_tolerance_mm =

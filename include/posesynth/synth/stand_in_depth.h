@@ -53,12 +53,17 @@ Pose SupportPlanePose(const SupportPlane& plane);
 std::optional<Pose> BackWallPose(const SupportPlane& plane, double distance_mm,
                                  double side_mm);
 
-// The stand-in depth of a frame (CV_32FC1, mm, 0 = not measured): the
-// objects (and the plane, one of them as the caller places it) rendered at
-// the camera, then measured by `kinect`, with the projector's shadows
-// (KinectNoiseModel's Apply).
-cv::Mat RenderStandInDepth(Renderer& renderer, const Camera& camera,
-                           const std::vector<RenderObject>& objects,
-                           const KinectNoiseModel& kinect, Rng& rng);
+// The stand-in of a frame: the objects (and the plane, one of them as the
+// caller places it) rendered at the camera. depth_mm (CV_32FC1, mm, 0 = not
+// measured) is that render measured by `kinect`, with the projector's
+// shadows (KinectNoiseModel's Apply); label (CV_16UC1) the front-most
+// object's label per pixel, 0 where none.
+struct StandInRender {
+  cv::Mat depth_mm;
+  cv::Mat label;
+};
+StandInRender RenderStandInDepth(Renderer& renderer, const Camera& camera,
+                                 const std::vector<RenderObject>& objects,
+                                 const KinectNoiseModel& kinect, Rng& rng);
 
 }  // namespace posesynth
