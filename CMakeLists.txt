@@ -96,6 +96,8 @@ posesynth_module(energy PUBLIC posesynth_forest posesynth_render posesynth_cnn
                  posesynth_eval)
 posesynth_module(estimate PUBLIC posesynth_energy PRIVATE OpenMP::OpenMP_CXX)
 posesynth_module(train PUBLIC posesynth_estimate posesynth_eval posesynth_cnn)
+posesynth_module(bundle PUBLIC posesynth_estimate PRIVATE
+                 nlohmann_json::nlohmann_json)
 
 # posesynth::posesynth: every module.
 add_library(posesynth INTERFACE)
@@ -113,6 +115,9 @@ foreach(source ${app_sources})
   set_target_properties(app_${app} PROPERTIES OUTPUT_NAME ${app})
   target_compile_options(app_${app} PRIVATE ${POSESYNTH_WARNINGS})
   target_link_libraries(app_${app} PRIVATE posesynth gflags)
+  # posesynth_train_models finds configs/ and data/ there by default.
+  target_compile_definitions(app_${app} PRIVATE
+      POSESYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   list(APPEND POSESYNTH_APPS app_${app})
 endforeach()
 

@@ -18,10 +18,12 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "app_flags.h"
+#include "bundle_flags.h"
 #include "dataset_flags.h"
 #include "estimate_flags.h"
 #include "forest_flags.h"
@@ -105,9 +107,9 @@ class OverlayWriter {
   std::map<int, int> meshes_;
 };
 
-int Run() {
+int Run(const std::optional<ModelBundle>& bundle) {
   if (FLAGS_dataset.empty() || FLAGS_forest.empty()) {
-    throw Error("--dataset and --forest are required");
+    throw Error("--dataset and --forest (or --bundle) are required");
   }
   if (FLAGS_num_shards < 1 || FLAGS_shard < 0 ||
       FLAGS_shard >= FLAGS_num_shards || FLAGS_threads < 1) {
@@ -124,8 +126,13 @@ int Run() {
       obj_ids.push_back(object.obj_id);
     }
   }
+  // A bundle's objects are its own models (the dataset may have none).
+  if (bundle) bundle->RequireObjects(obj_ids);
+  const BopDataset models_root(bundle ? bundle->ModelsRoot() : FLAGS_dataset);
   std::map<int, ObjectModel> models;
-  for (int obj_id : obj_ids) models.emplace(obj_id, dataset.LoadModel(obj_id));
+  for (int obj_id : obj_ids) {
+    models.emplace(obj_id, models_root.LoadModel(obj_id));
+  }
   CheckForestKnows(forest, FLAGS_forest, obj_ids);
   const EnergyFactoryConfig energy_config = EnergyConfigFromFlags();
   const PoseEstimatorConfig estimator_config = EstimatorConfigFromFlags();
@@ -235,9 +242,12 @@ int Run() {
 int main(int argc, char** argv) {
   return posesynth::RunApp(
       "posesynth_estimate",
-      "posesynth_estimate --dataset=ROOT --forest=FILE [--split=test] "
+      "posesynth_estimate --dataset=ROOT (--bundle=BUNDLE | --forest=FILE) "
+      "[--split=test] "
       "[--energy=brachmann] [--refinement=inlier] [--output=results.csv]",
       argc, argv, [] {
+        const std::optional<posesynth::ModelBundle> bundle =
+            posesynth::ApplyBundleFlags();
         // The energies render every pose they score.
         posesynth::ConfigureAllocatorForRendering();
         if (FLAGS_energy == "cnn") {
@@ -245,6 +255,6 @@ int main(int argc, char** argv) {
           posesynth::ConfigureAllocatorForTorch(
               posesynth::TorchThreadsPerFrame());
         }
-        return posesynth::Run();
+        return posesynth::Run(bundle);
       });
 }

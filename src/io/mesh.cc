@@ -16,12 +16,10 @@
 #include "posesynth/core/error.h"
 
 namespace posesynth {
-namespace {
 
-// Area-weighted vertex normals: n_v = normalise(sum over the triangles t at v
-// of (b - a) x (c - a)), the cross product being twice the area times the
-// unit face normal. A vertex in no non-degenerate triangle gets (0, 0, 0).
-std::vector<Eigen::Vector3f> ComputeVertexNormals(const Mesh& mesh) {
+// n_v = normalise(sum over the triangles t at v of (b - a) x (c - a)), the
+// cross product being twice the area times the unit face normal.
+std::vector<Eigen::Vector3f> VertexNormals(const Mesh& mesh) {
   std::vector<Eigen::Vector3f> normals(mesh.vertices_mm.size(),
                                        Eigen::Vector3f::Zero());
   for (const Eigen::Vector3i& t : mesh.triangles) {
@@ -36,6 +34,8 @@ std::vector<Eigen::Vector3f> ComputeVertexNormals(const Mesh& mesh) {
   }
   return normals;
 }
+
+namespace {
 
 // The element counts of a PLY header. assimp 5.2 loops forever on a header
 // without end_header, so the header is checked here first; the declared
@@ -157,7 +157,7 @@ Mesh ReadMesh(const std::string& path) {
   for (const Eigen::Vector3f& v : mesh.vertices_mm) {
     if (!v.allFinite()) throw Error(path + ": mesh has non-finite vertices");
   }
-  if (mesh.normals.empty()) mesh.normals = ComputeVertexNormals(mesh);
+  if (mesh.normals.empty()) mesh.normals = VertexNormals(mesh);
   return mesh;
 }
 

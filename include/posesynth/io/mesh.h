@@ -30,6 +30,10 @@ struct Mesh {
 // unreadable, truncated or has no triangles.
 Mesh ReadMesh(const std::string& path);
 
+// Area-weighted vertex normals of the mesh's triangles; (0, 0, 0) for a
+// vertex of no non-degenerate triangle.
+std::vector<Eigen::Vector3f> VertexNormals(const Mesh& mesh);
+
 // A copy simplified to at most max_triangles (meshoptimizer's
 // edge-collapse simplifier, or its vertex clustering when collapses stop
 // short of the target); kept vertices keep their order, colours and normals,
