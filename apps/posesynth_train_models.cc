@@ -252,6 +252,9 @@ class Chain {
   // killed generation leaves part of a dataset).
   StageRecord Run(const std::string& name, std::vector<std::string> argv,
                   const std::string& output_dir = "") {
+    // The flagfiles name each other relative to the folder above configs/.
+    const std::string working_dir =
+        fs::path(FLAGS_config_dir).parent_path().string();
     ++done_;
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_)
@@ -261,7 +264,8 @@ class Chain {
                  done_, num_stages_, name.c_str(),
                  reused ? ": done before, reused" : "", elapsed);
     if (!reused && !output_dir.empty()) fs::remove_all(output_dir);
-    StageRecord record = RunStage({name, std::move(argv)}, records_);
+    StageRecord record =
+        RunStage({name, std::move(argv), working_dir}, records_);
     records_list_.push_back(record);
     return record;
   }
@@ -354,6 +358,13 @@ int Main() {
       FLAGS_threads > 0 ? FLAGS_threads
                         : static_cast<int>(std::thread::hardware_concurrency());
   const std::string root = Dir(FLAGS_output);
+  // The stages run in the folder above configs/: every path absolute.
+  FLAGS_config_dir = Dir(FLAGS_config_dir);
+  std::string distractors;
+  for (const std::string& item : SplitList(FLAGS_distractor_roots)) {
+    distractors += (distractors.empty() ? "" : ",") + Dir(item);
+  }
+  FLAGS_distractor_roots = distractors;
   const std::string work = root + "/.work";
   const std::vector<int> asked = ParseIdList("objects", FLAGS_objects);
   if (!fs::is_directory(FLAGS_models)) {

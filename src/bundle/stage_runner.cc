@@ -86,6 +86,11 @@ StageRecord RunStage(const Stage& stage, const std::string& records_dir) {
                 std::strerror(errno) + ")");
   }
   if (pid == 0) {
+    if (!stage.working_dir.empty() && chdir(stage.working_dir.c_str()) != 0) {
+      std::fprintf(stderr, "cannot enter %s: %s\n", stage.working_dir.c_str(),
+                   std::strerror(errno));
+      _exit(127);
+    }
     execv(args[0], args.data());
     std::fprintf(stderr, "cannot run %s: %s\n", args[0], std::strerror(errno));
     _exit(127);

@@ -12,6 +12,7 @@ namespace posesynth {
 struct Stage {
   std::string name;               // "generate_forest_tables", ...
   std::vector<std::string> argv;  // argv[0] the program's path
+  std::string working_dir;        // the child's; empty: this process's
 };
 
 // The command line of argv, each word shell-quoted where it needs it.
