@@ -73,13 +73,13 @@ for row in "brachmann:eval" "cnn:eval_cnn" "cnn,search=brachmann:eval_cascade"; 
     "${out}/${row##*:}.txt"
 done
 echo "overlays: ${out}/overlays/ (e.g. ${out}/overlays/$(ls "${out}/overlays" | head -1))"
-echo "== 7/7 real frames: the shipped LM-O forest (models/forest_lmo_tinted.bin)"
+echo "== 7/7 real frames: the shipped LM-O bundle (models/lmo: its forest, settings, models)"
 echo "   on the 3 bundled real LM-O frames, their colours with a depth made from"
 echo "   their ground truth (posesynth_stand_in_depth; docs/transfer.md)"
 "${bin}/posesynth_stand_in_depth" --dataset=data/lmo \
   --output_dir="${out}/real" > "${out}/stand_in_depth.txt" 2>&1
-"${bin}/posesynth_estimate" --flagfile=configs/paper.flags \
-  --dataset="${out}/real" --split=test --forest=models/forest_lmo_tinted.bin \
+"${bin}/posesynth_estimate" --bundle=models/lmo \
+  --dataset="${out}/real" --split=test \
   --threads="${threads}" --output="${out}/results_real.csv" \
   --overlays="${out}/overlays_real" > "${out}/estimate_real.txt" 2>&1
 awk '/^all instances/{printf "  %s of %s real-colour instances correct, %s %%\n", $3, $4, $5}' \

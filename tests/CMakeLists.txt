@@ -103,7 +103,11 @@ if(TARGET posesynth_bundle_tests AND TARGET app_posesynth_train_models)
   add_dependencies(posesynth_bundle_tests app_posesynth_train_models
                    app_posesynth_generate app_posesynth_train_forest
                    app_posesynth_train_cnn app_posesynth_tune_residual
-                   app_posesynth_estimate app_posesynth_eval)
+                   app_posesynth_estimate app_posesynth_eval
+                   app_posesynth_stand_in_depth)
+endif()
+if(TARGET posesynth_bundle_tests AND TARGET example_estimate_with_bundle)
+  add_dependencies(posesynth_bundle_tests example_estimate_with_bundle)
 endif()
 if(TARGET posesynth_forest_tests AND TARGET app_posesynth_train_forest)
   add_dependencies(posesynth_forest_tests app_posesynth_train_forest

@@ -6,6 +6,7 @@
 // about half of them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -31,6 +32,12 @@ class ShippedForest : public ::testing::TestWithParam<std::string> {
   static Forest Load() {
     return Forest::Load(POSESYNTH_SOURCE_DIR "/models/" + GetParam());
   }
+  // The file's path as one word ("lmo/forest.bin" -> "lmo_forest").
+  static std::string ParamName() {
+    std::string name = GetParam().substr(0, GetParam().find('.'));
+    std::replace(name.begin(), name.end(), '/', '_');
+    return name;
+  }
 };
 
 TEST_P(ShippedForest, IsForTheEightLmoObjects) {
@@ -45,7 +52,7 @@ TEST_P(ShippedForest, IsForTheEightLmoObjects) {
 
 TEST_P(ShippedForest, FindsTheObjectsOfRealColourFramesOnAStandInDepth) {
   const std::string dir =
-      testing::ProcessTestDir("shipped_forest_test_" + GetParam());
+      testing::ProcessTestDir("shipped_forest_test_" + ParamName());
   fs::remove_all(dir);
   const std::string log = dir + ".log";
   ASSERT_EQ(
@@ -100,9 +107,12 @@ TEST_P(ShippedForest, FindsTheObjectsOfRealColourFramesOnAStandInDepth) {
 // The forest of the CNN energies and the one for real frames.
 INSTANTIATE_TEST_SUITE_P(Models, ShippedForest,
                          ::testing::Values("forest_lmo_transfer.bin",
-                                           "forest_lmo_tinted.bin"),
+                                           "lmo/forest.bin"),
                          [](const ::testing::TestParamInfo<std::string>& info) {
-                           return info.param.substr(0, info.param.find('.'));
+                           std::string name =
+                               info.param.substr(0, info.param.find('.'));
+                           std::replace(name.begin(), name.end(), '/', '_');
+                           return name;
                          });
 
 }  // namespace
