@@ -67,7 +67,7 @@ std::vector<std::pair<std::string, std::string>> ReadSettings(
 void RequireFile(const std::string& path, const std::string& what,
                  const std::string& manifest) {
   if (!fs::is_regular_file(path)) {
-    throw Error(path + ": " + what + " missing (named by " + manifest + ")");
+    throw Error(path + ": " + what + " is missing (named by " + manifest + ")");
   }
 }
 

@@ -172,6 +172,8 @@ TEST_F(TrainModelsAppTest, BadInputsAreNamedAndExitWithOne) {
   fs::create_directories(*dir_ + "/faceless");
   std::ofstream(*dir_ + "/faceless/points.obj")
       << "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  fs::create_directories(*dir_ + "/other_run/.stages");
+  std::ofstream(*dir_ + "/other_run/.stages/request.txt") << "models=x\n";
   fs::create_directories(*dir_ + "/other_files");
   std::ofstream(*dir_ + "/other_files/thesis.tex") << "mine";
 
@@ -185,6 +187,9 @@ TEST_F(TrainModelsAppTest, BadInputsAreNamedAndExitWithOne) {
        Bundle() + " holds a bundle already"},
       {"output_holds_other_files", kTrain, TrainFlags(*dir_ + "/other_files"),
        "holds other files"},
+      {"unfinished_run_of_other_settings", kTrain,
+       TrainFlags(*dir_ + "/other_run"),
+       "holds an unfinished run of other settings"},
       {"models_folder_missing", kTrain,
        "--models=" + *dir_ + "/absent --output=" + *dir_ + "/o1",
        *dir_ + "/absent: no such models folder"},
@@ -196,7 +201,7 @@ TEST_F(TrainModelsAppTest, BadInputsAreNamedAndExitWithOne) {
        "budget_huge.flags"},
       {"bundle_missing_forest", kEstimate,
        "--bundle=" + no_forest + estimate_data,
-       no_forest + "/forest.bin: the forest missing"},
+       no_forest + "/forest.bin: the forest is missing"},
       {"bundle_newer_format", kEstimate, "--bundle=" + newer + estimate_data,
        "newer than this posesynth"},
       {"bundle_lacks_object", kEstimate,
