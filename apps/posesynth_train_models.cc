@@ -50,6 +50,9 @@ DEFINE_string(models, "",
 DEFINE_string(output, "", "the bundle folder to make (required)");
 DEFINE_string(objects, "", "object ids to train for (empty: all)");
 DEFINE_string(mesh_unit, "mm", "unit of plain mesh files: mm or m");
+DEFINE_int32(max_render_triangles, 50000,
+             "meshes above this are decimated for rendering (models/) and "
+             "kept whole for evaluation (models_eval/)");
 DEFINE_string(budget, "default",
               "fast (about 10 min for 1-3 objects on 2 cores), default "
               "(about 45 min) or paper: configs/budget_<budget>.flags");
@@ -147,8 +150,9 @@ std::string Request(const std::vector<int>& obj_ids) {
   std::ostringstream text;
   text << "models=" << Dir(FLAGS_models) << "\nobjects=";
   for (int id : obj_ids) text << id << ",";
-  text << "\nmesh_unit=" << FLAGS_mesh_unit << "\nbudget=" << FLAGS_budget
-       << "\nseed=" << FLAGS_seed << "\n";
+  text << "\nmesh_unit=" << FLAGS_mesh_unit
+       << "\nmax_render_triangles=" << FLAGS_max_render_triangles
+       << "\nbudget=" << FLAGS_budget << "\nseed=" << FLAGS_seed << "\n";
   for (const char* name :
        {"bundle_forest_tables", "bundle_forest_trees", "bundle_forest_features",
         "bundle_forest_object_px", "bundle_forest_background_px",
@@ -393,6 +397,7 @@ int Main() {
     options.models_dir = FLAGS_models;
     options.unit = unit;
     options.obj_ids = asked;
+    options.max_render_triangles = FLAGS_max_render_triangles;
     objects = ImportModels(options, root);
   });
   std::vector<int> obj_ids;

@@ -1,20 +1,26 @@
-// End-to-end: posesynth_train_models makes a bundle from one plain mesh at
-// tiny sizes, posesynth_estimate --bundle estimates with it alone (flags on
-// the command line still override it), a run killed mid-way resumes and
-// reuses its finished stages, and each bad input ends a program with exit
-// code 1 and a message naming the file, nothing the user had overwritten.
+// End-to-end: posesynth_train_models makes a bundle at tiny sizes from a
+// folder of three plain meshes unlike LM-O's (a grey CAD box without any
+// colour, a box in OBJ + MTL with a texture image, and a scan above the
+// render limit, decimated for rendering and kept whole for evaluation),
+// posesynth_estimate --bundle estimates with it alone (flags on the command
+// line still override it), a run killed mid-way resumes and reuses its finished
+// stages, and each bad input ends a program with exit code 1 and a message
+// naming the file, nothing the user had overwritten.
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "../app_testing.h"
 #include "posesynth/bundle/model_bundle.h"
+#include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_results.h"
 
 namespace posesynth {
@@ -36,14 +42,41 @@ const std::string kTinySizes =
     " --bundle_validation_tables=4 --bundle_num_hypotheses=20"
     " --bundle_inlier_num_refined=3";
 
+// A 80 x 60 x 40 mm box as OBJ; with a material, each face maps the whole
+// texture image.
+void WriteBox(const std::string& path, const std::string& material) {
+  std::ofstream obj(path);
+  if (!material.empty()) obj << "mtllib " << material << "\nusemtl m\n";
+  for (int i = 0; i < 8; ++i) {
+    obj << "v " << (i & 1 ? 40 : -40) << " " << (i & 2 ? 30 : -30) << " "
+        << (i & 4 ? 20 : -20) << "\n";
+  }
+  obj << "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
+  const int faces[6][4] = {{1, 3, 4, 2}, {5, 6, 8, 7}, {1, 2, 6, 5},
+                           {3, 7, 8, 4}, {1, 5, 7, 3}, {2, 4, 8, 6}};
+  for (const auto& face : faces) {
+    obj << "f";
+    for (int k = 0; k < 4; ++k) obj << " " << face[k] << "/" << k + 1;
+    obj << "\n";
+  }
+}
+
 class TrainModelsAppTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     *dir_ = testing::ProcessTestDir("train_models_app_test");
     fs::create_directories(*dir_ + "/meshes");
-    // The LINEMOD phone (data/lm_extra) as a user's plain mesh file.
+    const std::string meshes = *dir_ + "/meshes/";
+    WriteBox(meshes + "grey_box.obj", "");
+    // The LINEMOD phone (data/lm_extra): a scan of 66k triangles.
     fs::copy_file(POSESYNTH_SOURCE_DIR "/data/lm_extra/models/obj_000015.ply",
-                  *dir_ + "/meshes/phone.ply");
+                  meshes + "phone.ply");
+    cv::Mat texture(32, 32, CV_8UC3, cv::Scalar(0, 0, 220));
+    texture.rowRange(0, 16).setTo(cv::Scalar(0, 200, 0));
+    cv::imwrite(meshes + "box_texture.png", texture);
+    std::ofstream(meshes + "textured_box.mtl")
+        << "newmtl m\nKd 1 1 1\nmap_Kd box_texture.png\n";
+    WriteBox(meshes + "textured_box.obj", "textured_box.mtl");
     *status_ = testing::RunProgram(kTrain, TrainFlags(*dir_ + "/bundle"),
                                    *dir_ + "/train.log");
   }
@@ -64,14 +97,39 @@ class TrainModelsAppTest : public ::testing::Test {
 TEST_F(TrainModelsAppTest, BuildsABundleAndEstimatesFromIt) {
   ASSERT_EQ(*status_, 0) << ReadText(*dir_ + "/train.log");
   const ModelBundle bundle = ModelBundle::Load(Bundle());
-  ASSERT_EQ(bundle.ObjectIds(), std::vector<int>{1});
-  EXPECT_EQ(bundle.manifest().objects[0].name, "phone");
-  EXPECT_GT(bundle.manifest().objects[0].diameter_mm, 100.0);
+  ASSERT_EQ(bundle.ObjectIds(), (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(bundle.manifest().objects[0].name, "grey_box");
+  EXPECT_EQ(bundle.manifest().objects[1].name, "phone");
+  EXPECT_EQ(bundle.manifest().objects[2].name, "textured_box");
+  EXPECT_NEAR(bundle.manifest().objects[0].diameter_mm,
+              std::sqrt(80.0 * 80 + 60 * 60 + 40 * 40), 1e-3);
+  EXPECT_GT(bundle.manifest().objects[1].diameter_mm, 100.0);
+  // The colours each mesh gave, and the scan decimated for rendering only.
+  const BopDataset models(Bundle());
+  EXPECT_TRUE(models.LoadModel(1).mesh.colors.empty());
+  EXPECT_FALSE(models.LoadModel(2).mesh.colors.empty());
+  const Mesh textured = models.LoadModel(3).mesh;
+  ASSERT_FALSE(textured.colors.empty());
+  int red = 0, green = 0;
+  for (const Eigen::Vector3f& c : textured.colors) {
+    red += c.x() > 0.7f && c.y() < 0.2f;
+    green += c.y() > 0.6f && c.x() < 0.2f;
+  }
+  EXPECT_GT(red, 100);
+  EXPECT_GT(green, 100);
+  EXPECT_LE(models.LoadModel(2).mesh.num_triangles(), 50000);
+  EXPECT_EQ(models.LoadEvalModel(2).mesh.num_triangles(), 66228);
+  const std::string report = ReadText(Bundle() + "/report.md");
+  EXPECT_NE(report.find("| grey_box | "), std::string::npos) << report;
+  EXPECT_NE(report.find("| none |"), std::string::npos) << report;
+  EXPECT_NE(report.find("texture " + *dir_ + "/meshes/box_texture.png"),
+            std::string::npos)
+      << report;
   EXPECT_EQ(bundle.manifest().budget, "fast");
   for (const std::string name : {"brachmann", "cnn", "cnn_initial"}) {
     EXPECT_EQ(bundle.manifest().validation_percent.count(name), 1u) << name;
   }
-  EXPECT_EQ(bundle.manifest().validation_instances, 4);
+  EXPECT_EQ(bundle.manifest().validation_instances, 12);
   EXPECT_EQ(bundle.manifest().stages.size(), 15u);
   for (const StageRecord& stage : bundle.manifest().stages) {
     EXPECT_FALSE(stage.command.empty()) << stage.name;
@@ -80,7 +138,7 @@ TEST_F(TrainModelsAppTest, BuildsABundleAndEstimatesFromIt) {
   EXPECT_EQ(bundle.CnnWeightPaths().size(), 1u);
   EXPECT_TRUE(fs::is_regular_file(Bundle() + "/report.md"));
   EXPECT_TRUE(fs::is_regular_file(Bundle() + "/accuracy_vs_occlusion.png"));
-  EXPECT_TRUE(fs::is_regular_file(Bundle() + "/models_eval/obj_000001.ply"));
+  EXPECT_TRUE(fs::is_regular_file(Bundle() + "/models_eval/obj_000003.ply"));
 
   // Nothing but the bundle, the data and the output.
   const std::string results = *dir_ + "/results.csv";
@@ -92,8 +150,13 @@ TEST_F(TrainModelsAppTest, BuildsABundleAndEstimatesFromIt) {
             0)
       << ReadText(*dir_ + "/estimate.log");
   const std::vector<PoseEstimate> estimates = ReadBopResults(results);
-  EXPECT_EQ(estimates.size(), 4u);
-  for (const PoseEstimate& estimate : estimates) EXPECT_EQ(estimate.obj_id, 1);
+  ASSERT_EQ(estimates.size(), 12u);  // 4 tables, each of the 3 objects
+  std::map<int, int> per_object;
+  for (const PoseEstimate& estimate : estimates) {
+    ++per_object[estimate.obj_id];
+    EXPECT_TRUE(estimate.pose.translation_mm().allFinite());
+  }
+  EXPECT_EQ(per_object, (std::map<int, int>{{1, 4}, {2, 4}, {3, 4}}));
   const std::string log = ReadText(*dir_ + "/estimate.log");
   EXPECT_NE(log.find("--num_hypotheses=20"), std::string::npos);
   EXPECT_NE(log.find("--forest=" + Bundle() + "/forest.bin"),
@@ -117,8 +180,9 @@ TEST_F(TrainModelsAppTest, FlagsGivenOverrideTheBundle) {
 
 TEST_F(TrainModelsAppTest, KilledRunResumesAndReusesFinishedStages) {
   const std::string output = *dir_ + "/killed";
-  const pid_t pid = testing::StartProgram(kTrain, TrainFlags(output),
-                                          *dir_ + "/killed_1.log");
+  const std::string flags = TrainFlags(output) + " --objects=1";
+  const pid_t pid =
+      testing::StartProgram(kTrain, flags, *dir_ + "/killed_1.log");
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::seconds(300);
   while (!fs::exists(output + "/.stages/train_forest.json") &&
@@ -129,9 +193,7 @@ TEST_F(TrainModelsAppTest, KilledRunResumesAndReusesFinishedStages) {
   ASSERT_TRUE(fs::exists(output + "/.stages/train_forest.json"))
       << ReadText(*dir_ + "/killed_1.log");
   const bool killed = testing::KillProgram(pid);
-  ASSERT_EQ(
-      testing::RunProgram(kTrain, TrainFlags(output), *dir_ + "/killed_2.log"),
-      0)
+  ASSERT_EQ(testing::RunProgram(kTrain, flags, *dir_ + "/killed_2.log"), 0)
       << ReadText(*dir_ + "/killed_2.log");
   const std::string log = ReadText(*dir_ + "/killed_2.log");
   EXPECT_NE(log.find("resuming the unfinished run"), std::string::npos);
@@ -140,7 +202,7 @@ TEST_F(TrainModelsAppTest, KilledRunResumesAndReusesFinishedStages) {
             std::string::npos);
   if (!killed) GTEST_LOG_(INFO) << "the first run had finished before the kill";
   EXPECT_NO_THROW(ModelBundle::Load(output));
-  // Run again with other settings: refused, as the folder holds a bundle.
+  // Run again: refused, as the folder holds a bundle now.
   EXPECT_EQ(
       testing::RunProgram(kTrain, TrainFlags(output), *dir_ + "/killed_3.log"),
       1);
@@ -206,7 +268,7 @@ TEST_F(TrainModelsAppTest, BadInputsAreNamedAndExitWithOne) {
        "newer than this posesynth"},
       {"bundle_lacks_object", kEstimate,
        "--bundle=" + Bundle() + " --objects=5" + estimate_data,
-       "the bundle has no object 5"},
+       "the bundle has no object 5 (it has 1,2,3)"},
       {"not_a_bundle", kEstimate,
        "--bundle=" + *dir_ + "/meshes" + estimate_data,
        "is not a model bundle"},
