@@ -7,10 +7,18 @@
 //   <out>/errors.csv                  one row per ground-truth instance
 //   <out>/summary.json                the table's numbers
 //   <out>/accuracy_vs_occlusion.png   the occlusion plot
+// With --targets=test_targets_bop19.json, also the BOP Challenge 2019 score
+// (EvaluateBop19: VSD, MSSD, MSPD, their recall curves and AR) on those
+// targets:
+//   <out>/bop19_errors.csv            one row per estimate and instance
+//   <out>/summary.json                under "bop19"
+//   <out>/recall_vs_threshold.png     the recall curves
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
 #include <iostream>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,10 +26,16 @@
 #include "app_flags.h"
 #include "posesynth/core/error.h"
 #include "posesynth/eval/accuracy_plot.h"
+#include "posesynth/eval/bop19_evaluation.h"
 #include "posesynth/eval/evaluation.h"
 #include "posesynth/eval/evaluation_summary.h"
+#include "posesynth/eval/recall_plot.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_results.h"
+#include "posesynth/io/bop_targets.h"
+#include "posesynth/render/rasterizer_threads.h"
+#include "posesynth/render/render_allocator.h"
+#include "posesynth/render/renderer.h"
 
 DEFINE_string(dataset, "", "Root of a dataset in the BOP layout.");
 DEFINE_string(split, "test", "Split of the dataset to evaluate on.");
@@ -39,7 +53,42 @@ DEFINE_double(correct_fraction_of_diameter, 0.1,
               "below this fraction of the object diameter (Krull et al. 2015, "
               "Sec. 4.1: 0.1).");
 
+DEFINE_string(targets, "",
+              "BOP test_targets_bop19.json: also the BOP 2019 score (VSD, "
+              "MSSD, MSPD, recall curves, AR) on its targets");
+DEFINE_double(vsd_delta_mm, 15.0,
+              "VSD's misalignment tolerance delta (BOP 2019: 15 mm for LM-O "
+              "and most datasets, 5 for ITODD)");
+
 namespace {
+
+// The BOP 2019 score of the estimates on the targets of --targets, with
+// depth renders of the models_eval/ meshes on this thread.
+posesynth::Bop19Evaluation EvaluateTargets(
+    const posesynth::BopDataset& dataset,
+    const std::vector<posesynth::PoseEstimate>& estimates) {
+  posesynth::RasterizeOnTheDrawingThread();
+  std::unique_ptr<posesynth::Renderer> renderer;
+  std::map<int, int> meshes;
+  const auto render_depth = [&](int obj_id, const posesynth::Pose& pose,
+                                const posesynth::Camera& camera) {
+    if (!renderer) {
+      renderer = std::make_unique<posesynth::Renderer>(camera.width(),
+                                                       camera.height());
+    }
+    if (!meshes.count(obj_id)) {
+      meshes[obj_id] = renderer->AddMesh(dataset.LoadEvalModel(obj_id).mesh);
+    }
+    return renderer->Render(camera, {{meshes.at(obj_id), pose, 1}}).depth_mm;
+  };
+  posesynth::Bop19Options options;
+  options.split = FLAGS_split;
+  options.thresholds.vsd_delta_mm = FLAGS_vsd_delta_mm;
+  options.show_progress = true;
+  return posesynth::EvaluateBop19(dataset, estimates, FLAGS_results,
+                                  posesynth::ReadBopTargets(FLAGS_targets),
+                                  FLAGS_targets, options, render_depth);
+}
 
 int Run() {
   if (FLAGS_dataset.empty() || FLAGS_results.empty() || FLAGS_out.empty()) {
@@ -68,11 +117,34 @@ int Run() {
   const std::string errors_path = FLAGS_out + "/errors.csv";
   const std::string summary_path = FLAGS_out + "/summary.json";
   const std::string plot_path = FLAGS_out + "/accuracy_vs_occlusion.png";
+  if (!(FLAGS_vsd_delta_mm > 0.0)) {
+    throw posesynth::Error("--vsd_delta_mm must be positive");
+  }
+  std::unique_ptr<posesynth::Bop19Evaluation> bop19;
+  if (!FLAGS_targets.empty()) {
+    bop19 = std::make_unique<posesynth::Bop19Evaluation>(
+        EvaluateTargets(dataset, estimates));
+  }
   posesynth::WriteInstanceEvaluationsCsv(errors_path, evaluation.instances);
-  posesynth::WriteSummaryJson(summary_path, summary);
+  posesynth::WriteSummaryJson(summary_path, summary,
+                              bop19 ? &bop19->score : nullptr);
   posesynth::WriteAccuracyVersusOcclusionPlot(plot_path, summary);
 
   std::cout << "\n" << posesynth::FormatSummaryTable(summary) << "\n";
+  if (bop19) {
+    posesynth::Bop19Thresholds thresholds;
+    thresholds.vsd_delta_mm = FLAGS_vsd_delta_mm;
+    posesynth::WriteBop19ErrorsCsv(FLAGS_out + "/bop19_errors.csv", *bop19,
+                                   thresholds);
+    posesynth::WriteRecallPlot(FLAGS_out + "/recall_vs_threshold.png",
+                               bop19->score);
+    std::cout << posesynth::FormatBop19Table(bop19->score) << "\n"
+              << bop19->num_estimates_used << " of " << bop19->num_estimates
+              << " estimates scored; beyond a target's inst_count: "
+              << bop19->num_estimates_beyond_count
+              << "; of an image that is no target of their object: "
+              << bop19->num_estimates_of_no_target << "\n";
+  }
   LOG(INFO) << "wrote " << errors_path << ", " << summary_path << ", "
             << plot_path;
   return 0;
@@ -88,6 +160,8 @@ int main(int argc, char** argv) {
       "Percent of correct poses (ADD / ADD-S < 10% of the diameter) per "
       "object and by occlusion, with the BOP errors per instance.",
       argc, argv, [] {
+        // VSD renders the models.
+        posesynth::ConfigureAllocatorForRendering();
         // Deterministic: no random numbers, so no seed.
         LOG(INFO) << "posesynth_eval --dataset=" << FLAGS_dataset
                   << " --split=" << FLAGS_split
@@ -95,7 +169,9 @@ int main(int argc, char** argv) {
                   << " --objects=" << FLAGS_objects
                   << " --scene_ids=" << FLAGS_scene_ids
                   << " --correct_fraction_of_diameter="
-                  << FLAGS_correct_fraction_of_diameter;
+                  << FLAGS_correct_fraction_of_diameter
+                  << " --targets=" << FLAGS_targets
+                  << " --vsd_delta_mm=" << FLAGS_vsd_delta_mm;
         return Run();
       });
 }

@@ -86,7 +86,7 @@ if(TARGET posesynth_estimate_tests AND TARGET example_estimate_one_frame)
 endif()
 if(TARGET posesynth_eval_tests AND TARGET app_posesynth_eval)
   add_dependencies(posesynth_eval_tests app_posesynth_eval
-                   app_posesynth_color_stats)
+                   app_posesynth_color_stats app_posesynth_stand_in_depth)
 endif()
 if(TARGET posesynth_energy_tests AND TARGET app_posesynth_tune_energy)
   add_dependencies(posesynth_energy_tests app_posesynth_tune_energy)

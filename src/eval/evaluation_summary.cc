@@ -131,8 +131,29 @@ std::string FormatSummaryTable(const EvaluationSummary& summary) {
   return out.str();
 }
 
-void WriteSummaryJson(const std::string& path,
-                      const EvaluationSummary& summary) {
+namespace {
+
+nlohmann::json CurveJson(const RecallCurve& curve) {
+  return {{"thresholds", curve.thresholds},
+          {"recalls", curve.recalls},
+          {"average_recall", curve.average_recall}};
+}
+
+nlohmann::json RecallsJson(const Bop19Recalls& recalls) {
+  return {{"num_targets", recalls.num_targets},
+          {"ar", recalls.ar},
+          {"ar_vsd", recalls.vsd.average_recall},
+          {"ar_mssd", recalls.mssd.average_recall},
+          {"ar_mspd", recalls.mspd.average_recall},
+          {"vsd", CurveJson(recalls.vsd)},
+          {"mssd", CurveJson(recalls.mssd)},
+          {"mspd", CurveJson(recalls.mspd)}};
+}
+
+}  // namespace
+
+void WriteSummaryJson(const std::string& path, const EvaluationSummary& summary,
+                      const Bop19Score* bop19) {
   nlohmann::json json;
   json["criterion"] =
       "ADD (ADD-S for symmetric objects) below "
@@ -162,6 +183,20 @@ void WriteSummaryJson(const std::string& path,
   json["num_unknown_visibility"] = summary.num_unknown_visibility;
   json["num_unmatched_estimates"] = summary.num_unmatched_estimates;
   json["num_ignored_estimates"] = summary.num_ignored_estimates;
+  if (bop19 != nullptr) {
+    nlohmann::json bop = RecallsJson(bop19->all);
+    bop["protocol"] =
+        "BOP 2019: VSD (thresholds tau-major), MSSD (fractions of the "
+        "diameter), MSPD (px at 640 wide)";
+    nlohmann::json objects = nlohmann::json::array();
+    for (const auto& [obj_id, recalls] : bop19->objects) {
+      nlohmann::json object = RecallsJson(recalls);
+      object["obj_id"] = obj_id;
+      objects.push_back(object);
+    }
+    bop["objects"] = objects;
+    json["bop19"] = bop;
+  }
 
   WriteFileAtomically(path, json.dump(2) + "\n");
 }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "posesynth/eval/bop19_score.h"
 #include "posesynth/eval/evaluation.h"
 
 namespace posesynth {
@@ -47,7 +48,8 @@ std::string FormatSummaryTable(const EvaluationSummary& summary);
 // JSON with the same content (percentages as null for empty sets). Creates
 // missing parent directories; throws posesynth::Error when the file cannot be
 // written.
-void WriteSummaryJson(const std::string& path,
-                      const EvaluationSummary& summary);
+// With bop19 (posesynth_eval --targets), its recalls and AR under "bop19".
+void WriteSummaryJson(const std::string& path, const EvaluationSummary& summary,
+                      const Bop19Score* bop19 = nullptr);
 
 }  // namespace posesynth
