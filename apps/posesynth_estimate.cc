@@ -41,6 +41,7 @@
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
 #include "posesynth/io/bop_results.h"
+#include "posesynth/io/bop_targets.h"
 #include "posesynth/io/image_io.h"
 #include "posesynth/render/rasterizer_threads.h"
 #include "posesynth/render/render_allocator.h"
@@ -53,6 +54,10 @@ DEFINE_string(overlays, "",
 DEFINE_int32(shard, 0, "this process's block of the frame list");
 DEFINE_int32(num_shards, 1, "blocks the frame list is split into");
 DEFINE_int32(max_frames, 0, "use only the first N frames (0: all)");
+DEFINE_string(targets, "",
+              "BOP test_targets_bop19.json: estimate only its targets (the "
+              "first inst_count instances of each target object in each "
+              "image it names), as the BOP Challenge asks");
 DEFINE_bool(report_accuracy, true,
             "print percent correct (ADD/ADD-S < 10% of the diameter) per "
             "object and by occlusion bin against the split's ground truth");
@@ -151,8 +156,16 @@ int Run(const std::optional<ModelBundle>& bundle) {
   MakeRefinementScheme(estimator_config.refinement_scheme,
                        estimator_config.refinement);
 
-  const std::vector<FrameToRun> all_frames =
-      ListFrames(dataset, FLAGS_split, FLAGS_max_frames);
+  std::vector<FrameToRun> all_frames = ListFrames(
+      dataset, FLAGS_split, FLAGS_targets.empty() ? FLAGS_max_frames : 0);
+  if (!FLAGS_targets.empty()) {
+    all_frames = SelectTargets(dataset, FLAGS_split, all_frames,
+                               ReadBopTargets(FLAGS_targets), FLAGS_targets);
+    if (FLAGS_max_frames > 0 &&
+        static_cast<int>(all_frames.size()) > FLAGS_max_frames) {
+      all_frames.resize(FLAGS_max_frames);
+    }
+  }
   const std::vector<FrameToRun> frames =
       ShardOfFrames(all_frames, FLAGS_shard, FLAGS_num_shards);
   const int64_t begin = frames.empty() ? 0 : frames.front().index;

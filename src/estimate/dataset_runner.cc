@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 
 #include "posesynth/core/error.h"
@@ -63,6 +64,43 @@ std::vector<FrameToRun> SelectInstances(const BopDataset& dataset,
     if (gt_indices.empty()) continue;
     selected.push_back(id);
     selected.back().gt_indices = gt_indices;
+  }
+  return selected;
+}
+
+std::vector<FrameToRun> SelectTargets(const BopDataset& dataset,
+                                      const std::string& split,
+                                      const std::vector<FrameToRun>& frames,
+                                      const std::vector<BopTarget>& targets,
+                                      const std::string& targets_path) {
+  // inst_count by image and object.
+  std::map<std::pair<int, int>, std::map<int, int>> wanted;
+  for (const BopTarget& target : targets) {
+    wanted[{target.scene_id, target.im_id}][target.obj_id] = target.inst_count;
+  }
+  std::vector<FrameToRun> selected;
+  for (const FrameToRun& id : frames) {
+    const auto image = wanted.find({id.scene_id, id.im_id});
+    if (image == wanted.end()) continue;
+    const Frame frame = dataset.LoadFrame(split, id.scene_id, id.im_id);
+    std::map<int, int> left = image->second;
+    std::vector<int> gt_indices;
+    for (int g = 0; g < static_cast<int>(frame.gt.size()); ++g) {
+      const auto count = left.find(frame.gt[g].obj_id);
+      if (count == left.end() || count->second == 0) continue;
+      --count->second;
+      gt_indices.push_back(g);
+    }
+    wanted.erase(image);
+    if (gt_indices.empty()) continue;
+    selected.push_back(id);
+    selected.back().gt_indices = gt_indices;
+  }
+  if (!wanted.empty()) {
+    const auto& [scene_im, objects] = *wanted.begin();
+    throw Error(targets_path + ": image " + std::to_string(scene_im.second) +
+                " of scene " + std::to_string(scene_im.first) +
+                " is not among the frames of " + dataset.root() + "/" + split);
   }
   return selected;
 }

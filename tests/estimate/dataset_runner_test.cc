@@ -97,6 +97,37 @@ TEST_F(DatasetRunnerTest, SelectsTheObjectsInstancesUpToACount) {
   EXPECT_TRUE(SelectInstances(*dataset_, "test", frames, {999}).empty());
 }
 
+TEST_F(DatasetRunnerTest, SelectsTheTargetsOfABopTargetsList) {
+  const std::vector<FrameToRun> frames = ListFrames(*dataset_, "test");
+  const std::vector<FrameToRun> all =
+      SelectInstances(*dataset_, "test", frames, {kObjId});
+  ASSERT_GE(all.size(), 2u);
+  // The second frame's object only, and an object it lacks.
+  const FrameToRun& second = all[1];
+  const std::vector<FrameToRun> selected =
+      SelectTargets(*dataset_, "test", frames,
+                    {{second.scene_id, second.im_id, kObjId, 1},
+                     {second.scene_id, second.im_id, 999, 1}},
+                    "targets.json");
+  ASSERT_EQ(selected.size(), 1u);
+  EXPECT_EQ(selected[0].index, second.index);
+  EXPECT_EQ(*selected[0].gt_indices, *second.gt_indices);
+  // inst_count 0 asks for none.
+  EXPECT_TRUE(SelectTargets(*dataset_, "test", frames,
+                            {{second.scene_id, second.im_id, kObjId, 0}},
+                            "targets.json")
+                  .empty());
+  try {
+    SelectTargets(*dataset_, "test", frames, {{second.scene_id, 999999, 1, 1}},
+                  "targets.json");
+    FAIL() << "a target of a missing image was accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("targets.json: image 999999"),
+              std::string::npos)
+        << error.what();
+  }
+}
+
 TEST_F(DatasetRunnerTest, HandsEachFrameOnceWithItsPredictionAndInstances) {
   const std::vector<FrameToRun> frames = ListFrames(*dataset_, "test");
   for (const int num_threads : {1, 2}) {

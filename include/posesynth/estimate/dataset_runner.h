@@ -10,6 +10,7 @@
 #include "posesynth/energy/energy.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/io/bop_targets.h"
 
 namespace posesynth {
 
@@ -48,6 +49,17 @@ std::vector<FrameToRun> SelectInstances(const BopDataset& dataset,
                                         const std::vector<FrameToRun>& frames,
                                         const std::vector<int>& obj_ids,
                                         int max_instances = 0);
+
+// The frames of `frames` that a target of test_targets_bop19.json names,
+// each with the first inst_count annotated instances of each target object
+// selected (gt_indices), in frame order: what the BOP Challenge asks to
+// estimate. Throws posesynth::Error naming targets_path for a target whose
+// image is not among `frames`.
+std::vector<FrameToRun> SelectTargets(const BopDataset& dataset,
+                                      const std::string& split,
+                                      const std::vector<FrameToRun>& frames,
+                                      const std::vector<BopTarget>& targets,
+                                      const std::string& targets_path);
 
 // What a run needs besides its frames. Holds references: the caller keeps
 // the dataset, forest and models alive for the run.
