@@ -16,6 +16,8 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -63,7 +65,10 @@ DEFINE_double(vsd_delta_mm, 15.0,
 namespace {
 
 // The BOP 2019 score of the estimates on the targets of --targets, with
-// depth renders of the models_eval/ meshes on this thread.
+// depth renders of the models_eval/ meshes on this thread. Each render
+// covers only the pixels its model can reach (the projection of its
+// bounding box's corners, which holds the projection of the model when all
+// lie in front of the camera) and is 0 elsewhere, as a whole render is.
 posesynth::Bop19Evaluation EvaluateTargets(
     const posesynth::BopDataset& dataset,
     const std::vector<posesynth::PoseEstimate>& estimates) {
@@ -79,7 +84,40 @@ posesynth::Bop19Evaluation EvaluateTargets(
     if (!meshes.count(obj_id)) {
       meshes[obj_id] = renderer->AddMesh(dataset.LoadEvalModel(obj_id).mesh);
     }
-    return renderer->Render(camera, {{meshes.at(obj_id), pose, 1}}).depth_mm;
+    const std::vector<posesynth::RenderObject> object = {
+        {meshes.at(obj_id), pose, 1}};
+    const posesynth::ModelInfo& info = dataset.models_info().at(obj_id);
+    double u0 = camera.width(), v0 = camera.height(), u1 = -1, v1 = -1;
+    bool in_front = true;
+    for (int corner = 0; corner < 8; ++corner) {
+      Eigen::Vector3d point = info.min_mm;
+      for (int axis = 0; axis < 3; ++axis) {
+        if (corner & (1 << axis)) point[axis] += info.size_mm[axis];
+      }
+      const Eigen::Vector3d camera_point = pose * point;
+      in_front = in_front && camera_point.z() > 10.0;  // the near plane
+      const Eigen::Vector2d pixel = camera.Project(camera_point);
+      u0 = std::min(u0, pixel.x());
+      v0 = std::min(v0, pixel.y());
+      u1 = std::max(u1, pixel.x());
+      v1 = std::max(v1, pixel.y());
+    }
+    if (!in_front) return renderer->Render(camera, object).depth_mm;
+    cv::Mat depth(camera.height(), camera.width(), CV_32FC1, cv::Scalar(0));
+    const cv::Rect window =
+        cv::Rect(cv::Point(static_cast<int>(std::floor(u0)) - 1,
+                           static_cast<int>(std::floor(v0)) - 1),
+                 cv::Point(static_cast<int>(std::ceil(u1)) + 2,
+                           static_cast<int>(std::ceil(v1)) + 2)) &
+        cv::Rect(0, 0, camera.width(), camera.height());
+    if (window.area() == 0) return depth;
+    posesynth::RenderWindow crop;
+    crop.x0 = window.x;
+    crop.y0 = window.y;
+    crop.width = crop.output_width = window.width;
+    crop.height = crop.output_height = window.height;
+    renderer->RenderCrop(camera, object, crop).depth_mm.copyTo(depth(window));
+    return depth;
   };
   posesynth::Bop19Options options;
   options.split = FLAGS_split;
