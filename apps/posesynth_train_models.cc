@@ -418,33 +418,33 @@ int Main() {
       "--flagfile=" + FLAGS_config_dir + "/transfer.flags";
   const std::string paper = "--flagfile=" + FLAGS_config_dir + "/paper.flags";
   const std::string threads_text = std::to_string(threads);
-  // Tables of the bundle's objects, 4 views each, among the distractors.
-  const auto generate = [&](const std::string& flagfile,
-                            const std::string& split, int tables,
-                            int seed_offset, const std::string& dir) {
-    const int images_per_scene = 4;
-    const int scenes =
-        std::max(1, (tables + images_per_scene - 1) / images_per_scene);
-    return std::vector<std::string>{
-        Program("posesynth_generate"),
-        flagfile,
-        "--synth_split=test",
-        "--synth_split_name=" + split,
-        "--synth_num_scenes=" + std::to_string(scenes),
-        "--synth_images_per_scene=" + std::to_string(images_per_scene),
-        "--synth_seed=" + std::to_string(FLAGS_seed * 100 + seed_offset),
-        "--synth_models_root=" + root,
-        "--synth_obj_ids=" + ids,
-        "--synth_distractor_roots=" + FLAGS_distractor_roots,
-        "--synth_num_threads=" + threads_text,
-        "--synth_output_dir=" + dir};
-  };
+  // Tables of the bundle's objects among the distractors, images_per_scene
+  // views of each arrangement.
+  const auto generate =
+      [&](const std::string& flagfile, const std::string& split, int tables,
+          int seed_offset, const std::string& dir, int images_per_scene) {
+        const int scenes =
+            std::max(1, (tables + images_per_scene - 1) / images_per_scene);
+        return std::vector<std::string>{
+            Program("posesynth_generate"),
+            flagfile,
+            "--synth_split=test",
+            "--synth_split_name=" + split,
+            "--synth_num_scenes=" + std::to_string(scenes),
+            "--synth_images_per_scene=" + std::to_string(images_per_scene),
+            "--synth_seed=" + std::to_string(FLAGS_seed * 100 + seed_offset),
+            "--synth_models_root=" + root,
+            "--synth_obj_ids=" + ids,
+            "--synth_distractor_roots=" + FLAGS_distractor_roots,
+            "--synth_num_threads=" + threads_text,
+            "--synth_output_dir=" + dir};
+      };
 
   const std::string forest_data = work + "/forest_data";
-  chain.Run(
-      "generate_forest_tables",
-      generate(transfer, "train", FLAGS_bundle_forest_tables, 1, forest_data),
-      forest_data);
+  chain.Run("generate_forest_tables",
+            generate(transfer, "train", FLAGS_bundle_forest_tables, 1,
+                     forest_data, 4),
+            forest_data);
   chain.Run("train_forest",
             {Program("posesynth_train_forest"), transfer,
              "--forest_dataset=" + forest_data, "--forest_obj_ids=" + ids,
@@ -468,11 +468,11 @@ int Main() {
   if (with_cnn) {
     chain.Run("generate_cnn_tables",
               generate(paper, "cnn_train", FLAGS_bundle_cnn_train_tables, 2,
-                       cnn_data + "/train"),
+                       cnn_data + "/train", 4),
               cnn_data + "/train");
     chain.Run("generate_cnn_validation_tables",
               generate(paper, "cnn_val", FLAGS_bundle_cnn_val_tables, 3,
-                       cnn_data + "/val"),
+                       cnn_data + "/val", 1),
               cnn_data + "/val");
     // The network and search of models/cnn_lmo_640.pscnn (models/README.md):
     // the demo's size at 640x480, the mean pool, the demo's search in
@@ -538,13 +538,17 @@ int Main() {
   }
 
   // Held-out validation: paper-like tables of another seed, estimated with
-  // the bundle's own flagfile.
+  // the bundle's own flagfile. One view per arrangement: the occlusion of a
+  // few arrangements' views varies with the arrangement (4 views of 5
+  // tables were 0.82 visible on average, 4 of 10 tables of another seed
+  // 0.68), so views of one table are not independent.
   WriteFileAtomically(root + "/bundle.flags",
                       BundleFlagfile("brachmann", with_cnn));
   const std::string val_data = work + "/validation_data";
-  chain.Run("generate_validation_tables",
-            generate(paper, "val", FLAGS_bundle_validation_tables, 4, val_data),
-            val_data);
+  chain.Run(
+      "generate_validation_tables",
+      generate(paper, "val", FLAGS_bundle_validation_tables, 4, val_data, 1),
+      val_data);
   BundleManifest manifest;
   std::vector<std::pair<std::string, std::string>> configurations = {
       {"brachmann", ""}};

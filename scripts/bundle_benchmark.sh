@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Scores a model bundle on held-out generated tables of its own objects: 40
-# paper-like 640x480 tables (configs/paper.flags: occlusion level 1, the LM-O
+# paper-like 640x480 tables (one view of each arrangement) (configs/paper.flags: occlusion level 1, the LM-O
 # models as clutter) of a seed no bundle stage uses, estimated with
 # posesynth_estimate --bundle alone and evaluated by posesynth_eval. Prints
 # the bundle's own validation figures beside the held-out ones
@@ -18,8 +18,8 @@ export LP_NUM_THREADS=0 OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 ids="$(python3 -c "import json,sys; print(','.join(str(o['obj_id']) for o in json.load(open(sys.argv[1]))['objects']))" "${bundle}/bundle.json")"
 mkdir -p "${out}"
 "${bin}/posesynth_generate" --flagfile=configs/paper.flags --synth_split=test \
-  --synth_split_name=heldout --synth_num_scenes="$(( (tables + 3) / 4 ))" \
-  --synth_images_per_scene=4 --synth_seed="${seed}" \
+  --synth_split_name=heldout --synth_num_scenes="${tables}" \
+  --synth_images_per_scene=1 --synth_seed="${seed}" \
   --synth_models_root="${bundle}" --synth_obj_ids="${ids}" \
   --synth_distractor_roots=data/lmo --synth_output_dir="${out}/data" \
   > "${out}/generate.log" 2>&1
