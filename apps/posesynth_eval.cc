@@ -58,6 +58,9 @@ DEFINE_double(correct_fraction_of_diameter, 0.1,
 DEFINE_string(targets, "",
               "BOP test_targets_bop19.json: also the BOP 2019 score (VSD, "
               "MSSD, MSPD, recall curves, AR) on its targets");
+DEFINE_int32(threads, 2,
+             "--targets: images whose BOP 2019 errors are computed in "
+             "parallel (one renderer each); the results do not depend on it");
 DEFINE_double(vsd_delta_mm, 15.0,
               "VSD's misalignment tolerance delta (BOP 2019: 15 mm for LM-O "
               "and most datasets, 5 for ITODD)");
@@ -73,59 +76,66 @@ posesynth::Bop19Evaluation EvaluateTargets(
     const posesynth::BopDataset& dataset,
     const std::vector<posesynth::PoseEstimate>& estimates) {
   posesynth::RasterizeOnTheDrawingThread();
-  std::unique_ptr<posesynth::Renderer> renderer;
-  std::map<int, int> meshes;
-  const auto render_depth = [&](int obj_id, const posesynth::Pose& pose,
-                                const posesynth::Camera& camera) {
-    if (!renderer) {
-      renderer = std::make_unique<posesynth::Renderer>(camera.width(),
-                                                       camera.height());
-    }
-    if (!meshes.count(obj_id)) {
-      meshes[obj_id] = renderer->AddMesh(dataset.LoadEvalModel(obj_id).mesh);
-    }
-    const std::vector<posesynth::RenderObject> object = {
-        {meshes.at(obj_id), pose, 1}};
-    const posesynth::ModelInfo& info = dataset.models_info().at(obj_id);
-    double u0 = camera.width(), v0 = camera.height(), u1 = -1, v1 = -1;
-    bool in_front = true;
-    for (int corner = 0; corner < 8; ++corner) {
-      Eigen::Vector3d point = info.min_mm;
-      for (int axis = 0; axis < 3; ++axis) {
-        if (corner & (1 << axis)) point[axis] += info.size_mm[axis];
+  const auto make_renderer = [&dataset]() -> posesynth::DepthRenderFunction {
+    // Each thread's renderer and meshes, alive as long as its function.
+    auto renderer = std::make_shared<std::unique_ptr<posesynth::Renderer>>();
+    auto meshes = std::make_shared<std::map<int, int>>();
+    return [&dataset, renderer, meshes](int obj_id, const posesynth::Pose& pose,
+                                        const posesynth::Camera& camera) {
+      if (!*renderer) {
+        *renderer = std::make_unique<posesynth::Renderer>(camera.width(),
+                                                          camera.height());
       }
-      const Eigen::Vector3d camera_point = pose * point;
-      in_front = in_front && camera_point.z() > 10.0;  // the near plane
-      const Eigen::Vector2d pixel = camera.Project(camera_point);
-      u0 = std::min(u0, pixel.x());
-      v0 = std::min(v0, pixel.y());
-      u1 = std::max(u1, pixel.x());
-      v1 = std::max(v1, pixel.y());
-    }
-    if (!in_front) return renderer->Render(camera, object).depth_mm;
-    cv::Mat depth(camera.height(), camera.width(), CV_32FC1, cv::Scalar(0));
-    const cv::Rect window =
-        cv::Rect(cv::Point(static_cast<int>(std::floor(u0)) - 1,
-                           static_cast<int>(std::floor(v0)) - 1),
-                 cv::Point(static_cast<int>(std::ceil(u1)) + 2,
-                           static_cast<int>(std::ceil(v1)) + 2)) &
-        cv::Rect(0, 0, camera.width(), camera.height());
-    if (window.area() == 0) return depth;
-    posesynth::RenderWindow crop;
-    crop.x0 = window.x;
-    crop.y0 = window.y;
-    crop.width = crop.output_width = window.width;
-    crop.height = crop.output_height = window.height;
-    renderer->RenderCrop(camera, object, crop).depth_mm.copyTo(depth(window));
-    return depth;
+      if (!meshes->count(obj_id)) {
+        (*meshes)[obj_id] =
+            (*renderer)->AddMesh(dataset.LoadEvalModel(obj_id).mesh);
+      }
+      const std::vector<posesynth::RenderObject> object = {
+          {meshes->at(obj_id), pose, 1}};
+      const posesynth::ModelInfo& info = dataset.models_info().at(obj_id);
+      double u0 = camera.width(), v0 = camera.height(), u1 = -1, v1 = -1;
+      bool in_front = true;
+      for (int corner = 0; corner < 8; ++corner) {
+        Eigen::Vector3d point = info.min_mm;
+        for (int axis = 0; axis < 3; ++axis) {
+          if (corner & (1 << axis)) point[axis] += info.size_mm[axis];
+        }
+        const Eigen::Vector3d camera_point = pose * point;
+        in_front = in_front && camera_point.z() > 10.0;  // the near plane
+        const Eigen::Vector2d pixel = camera.Project(camera_point);
+        u0 = std::min(u0, pixel.x());
+        v0 = std::min(v0, pixel.y());
+        u1 = std::max(u1, pixel.x());
+        v1 = std::max(v1, pixel.y());
+      }
+      if (!in_front) return (*renderer)->Render(camera, object).depth_mm;
+      cv::Mat depth(camera.height(), camera.width(), CV_32FC1, cv::Scalar(0));
+      const cv::Rect window =
+          cv::Rect(cv::Point(static_cast<int>(std::floor(u0)) - 1,
+                             static_cast<int>(std::floor(v0)) - 1),
+                   cv::Point(static_cast<int>(std::ceil(u1)) + 2,
+                             static_cast<int>(std::ceil(v1)) + 2)) &
+          cv::Rect(0, 0, camera.width(), camera.height());
+      if (window.area() == 0) return depth;
+      posesynth::RenderWindow crop;
+      crop.x0 = window.x;
+      crop.y0 = window.y;
+      crop.width = crop.output_width = window.width;
+      crop.height = crop.output_height = window.height;
+      (*renderer)
+          ->RenderCrop(camera, object, crop)
+          .depth_mm.copyTo(depth(window));
+      return depth;
+    };
   };
   posesynth::Bop19Options options;
   options.split = FLAGS_split;
   options.thresholds.vsd_delta_mm = FLAGS_vsd_delta_mm;
   options.show_progress = true;
+  options.num_threads = FLAGS_threads;
   return posesynth::EvaluateBop19(dataset, estimates, FLAGS_results,
                                   posesynth::ReadBopTargets(FLAGS_targets),
-                                  FLAGS_targets, options, render_depth);
+                                  FLAGS_targets, options, make_renderer);
 }
 
 int Run() {

@@ -53,7 +53,8 @@ class Bop19EvalAppTest : public ::testing::Test {
   static std::string Targets() { return *dir_ + "/targets.json"; }
 
   static nlohmann::json Evaluate(const std::vector<PoseEstimate>& estimates,
-                                 const std::string& name) {
+                                 const std::string& name,
+                                 const std::string& flags = "") {
     const std::string results = *dir_ + "/" + name + ".csv";
     WriteBopResults(results, estimates);
     const std::string out = *dir_ + "/" + name;
@@ -100,6 +101,14 @@ TEST_F(Bop19EvalAppTest, TheTruthScoresOneAndPerturbedEstimatesLess) {
     EXPECT_LT(perturbed.at(key).get<double>(), 0.9) << key;
     EXPECT_GT(perturbed.at(key).get<double>(), 0.0) << key;
   }
+}
+
+TEST_F(Bop19EvalAppTest, TheErrorsDoNotDependOnTheThreads) {
+  Evaluate(PerturbedLmoEstimates(), "one_thread", "--threads=1");
+  Evaluate(PerturbedLmoEstimates(), "two_threads", "--threads=2");
+  const std::string one = ReadText(*dir_ + "/one_thread/bop19_errors.csv");
+  EXPECT_GT(one.size(), 100u);
+  EXPECT_EQ(one, ReadText(*dir_ + "/two_threads/bop19_errors.csv"));
 }
 
 TEST_F(Bop19EvalAppTest, BadTargetsAndResultsAreNamed) {

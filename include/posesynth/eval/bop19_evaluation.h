@@ -19,11 +19,14 @@ namespace posesynth {
 // renderer (the render module sits above this one).
 using DepthRenderFunction =
     std::function<cv::Mat(int obj_id, const Pose& pose, const Camera& camera)>;
+// Makes one thread's DepthRenderFunction (a renderer serves one thread).
+using DepthRendererFactory = std::function<DepthRenderFunction()>;
 
 struct Bop19Options {
   std::string split = "test";
   Bop19Thresholds thresholds;
   bool show_progress = false;  // a ProgressBar over the targets
+  int num_threads = 1;         // images evaluated in parallel
 };
 
 // BOP 2019's evaluation of a results file on the targets of a
@@ -42,7 +45,8 @@ struct Bop19Evaluation {
   int num_estimates_of_no_target = 0;  // another image of a target object
 };
 
-// Throws posesynth::Error naming `targets_path` for a target whose scene or
+// The result does not depend on num_threads. Throws posesynth::Error naming
+// `targets_path` for a target whose scene or
 // image the split lacks, naming `results_path` for an estimate of an object
 // that no target asks for, and naming the dataset's file for a frame without
 // depth or without scene_gt_info.json (visib_fract decides what counts).
@@ -52,7 +56,7 @@ Bop19Evaluation EvaluateBop19(const BopDataset& dataset,
                               const std::vector<BopTarget>& targets,
                               const std::string& targets_path,
                               const Bop19Options& options,
-                              const DepthRenderFunction& render_depth);
+                              const DepthRendererFactory& make_renderer);
 
 // One CSV row per estimate and instance of its target:
 //   scene_id,im_id,obj_id,est_rank,score,gt_index,gt_valid,
