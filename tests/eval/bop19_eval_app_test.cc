@@ -61,7 +61,7 @@ class Bop19EvalAppTest : public ::testing::Test {
     EXPECT_EQ(testing::RunProgram(
                   kEval,
                   "--dataset=" + Data() + " --split=test --results=" + results +
-                      " --out=" + out + " --targets=" + Targets(),
+                      " --out=" + out + " --targets=" + Targets() + " " + flags,
                   out + ".log"),
               0)
         << ReadText(out + ".log");
