@@ -184,13 +184,14 @@ ImportedMesh ImportMesh(const std::string& path, MeshUnit unit) {
         texture_names.push_back(name);
       }
     }
-    // assimp gives a part without a material its own default one
-    // (AI_DEFAULT_MATERIAL_NAME), whose colour is no colour of the file.
+    // assimp gives a part without a material its own default one, whose
+    // colour is no colour of the file: AI_DEFAULT_MATERIAL_NAME (OBJ, STL)
+    // or an unnamed white one (PLY).
     aiString material_name;
+    if (material != nullptr) material->Get(AI_MATKEY_NAME, material_name);
+    const std::string name = material_name.C_Str();
     const bool assimp_default =
-        material != nullptr &&
-        material->Get(AI_MATKEY_NAME, material_name) == AI_SUCCESS &&
-        std::string(material_name.C_Str()) == AI_DEFAULT_MATERIAL_NAME;
+        name.empty() || name == AI_DEFAULT_MATERIAL_NAME;
     aiColor4D diffuse(0.7f, 0.7f, 0.7f, 1.0f);
     const bool has_diffuse =
         material != nullptr && !assimp_default &&

@@ -63,6 +63,25 @@ TEST_F(MeshImportTest, GreyMeshKeepsNoColours) {
   EXPECT_NEAR(MeshDiameterMm(imported.mesh), std::hypot(100.0, 50.0), 1e-4);
 }
 
+TEST_F(MeshImportTest, PlyAndStlWithoutColoursKeepNone) {
+  // assimp gives these an unnamed white and a default material of its own.
+  const std::string ply =
+      Write("grey.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+            "property float y\nproperty float z\nelement face 1\n"
+            "property list uchar int vertex_indices\nend_header\n"
+            "0 0 0\n10 0 0\n0 10 0\n3 0 1 2\n");
+  const std::string stl =
+      Write("grey.stl",
+            "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+            "vertex 10 0 0\nvertex 0 10 0\nendloop\nendfacet\nendsolid t\n");
+  for (const std::string& path : {ply, stl}) {
+    const ImportedMesh imported = ImportMesh(path, MeshUnit::kMillimetre);
+    EXPECT_EQ(imported.color_source, "none") << path;
+    EXPECT_TRUE(imported.mesh.colors.empty()) << path;
+  }
+}
+
 TEST_F(MeshImportTest, MetresBecomeMillimetres) {
   const std::string path =
       Write("metre.obj", "v 0 0 0\nv 0.1 0 0\nv 0 0.05 0\nf 1 2 3\n");
