@@ -121,6 +121,19 @@ foreach(source ${app_sources})
   list(APPEND POSESYNTH_APPS app_${app})
 endforeach()
 
+# posesynth_train_models records the commit it was built from in its
+# bundles: a header rewritten on every build when the commit changes.
+set(POSESYNTH_GENERATED_DIR ${PROJECT_BINARY_DIR}/generated)
+add_custom_target(posesynth_commit ALL
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DOUT=${POSESYNTH_GENERATED_DIR}/posesynth_commit.h
+            -P ${PROJECT_SOURCE_DIR}/cmake/write_commit.cmake
+    BYPRODUCTS ${POSESYNTH_GENERATED_DIR}/posesynth_commit.h
+    COMMENT "posesynth_commit.h")
+add_dependencies(app_posesynth_train_models posesynth_commit)
+target_include_directories(app_posesynth_train_models PRIVATE
+                           ${POSESYNTH_GENERATED_DIR})
+
 # Examples: examples/<name>.cc is the program examples/<name>, a user's
 # program of the library (posesynth::posesynth only, no app header).
 if(POSESYNTH_BUILD_EXAMPLES)

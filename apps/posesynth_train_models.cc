@@ -44,6 +44,7 @@
 #include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
 #include "posesynth/io/mesh_import.h"
+#include "posesynth_commit.h"
 
 DEFINE_string(models, "",
               "a BOP models/ folder, or a folder of mesh files (required)");
@@ -93,30 +94,6 @@ std::string Dir(const std::string& path) {
 
 std::string Program(const std::string& name) {
   return (fs::read_symlink("/proc/self/exe").parent_path() / name).string();
-}
-
-std::string Run(const std::string& command) {
-  std::string output;
-  if (FILE* pipe = popen(command.c_str(), "r")) {
-    char buffer[256];
-    while (std::fgets(buffer, sizeof(buffer), pipe)) output += buffer;
-    pclose(pipe);
-  }
-  while (!output.empty() && output.back() == '\n') output.pop_back();
-  return output;
-}
-
-// posesynth's commit, "-dirty" when its tree has changes, "unknown" outside
-// a git checkout.
-std::string Commit() {
-  const std::string source = POSESYNTH_SOURCE_DIR;
-  const std::string commit =
-      Run("git -C '" + source + "' rev-parse --short=7 HEAD 2>/dev/null");
-  if (commit.empty()) return "unknown";
-  const std::string changes = Run("git -C '" + source +
-                                  "' status --porcelain --untracked-files=no "
-                                  "2>/dev/null | head -1");
-  return commit + (changes.empty() ? "" : "-dirty");
 }
 
 // The budget's flags as defaults: a flag the command line set keeps its
@@ -596,7 +573,7 @@ int Main() {
                 root + "/accuracy_vs_occlusion.png",
                 fs::copy_options::overwrite_existing);
 
-  manifest.commit = Commit();
+  manifest.commit = POSESYNTH_COMMIT;  // the build's (posesynth_commit.h)
   manifest.budget = FLAGS_budget;
   for (const ImportedObject& object : objects) {
     manifest.objects.push_back(object.object);

@@ -126,6 +126,7 @@ TEST_F(TrainModelsAppTest, BuildsABundleAndEstimatesFromIt) {
             std::string::npos)
       << report;
   EXPECT_EQ(bundle.manifest().budget, "fast");
+  EXPECT_FALSE(bundle.manifest().commit.empty());
   for (const std::string name : {"brachmann", "cnn", "cnn_initial"}) {
     EXPECT_EQ(bundle.manifest().validation_percent.count(name), 1u) << name;
   }
