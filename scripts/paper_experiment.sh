@@ -140,7 +140,9 @@ fi
 "${bin}/posesynth_train_cnn" --flagfile="${flags}" "${cnn_data[@]}" \
     "${cnn_search[@]}" --cnn_output_dir="${out}/cnn"
 
-# Every row on the same forest and the same hypotheses (--seed).
+# Every row on the same forest and the same hypotheses (--seed); every
+# annotated object a target of BOP 2019's score.
+python3 scripts/bop_targets_from_gt.py "${out}/lmo" test "${out}/targets.json"
 rows=()
 estimate() {  # name, seed, flags...
   local name="$1" seed="$2"
@@ -152,6 +154,7 @@ estimate() {  # name, seed, flags...
   "${bin}/posesynth_eval" --dataset="${out}/lmo" --split=test \
       --results="${out}/results_${name}_seed${seed}.csv" \
       --out="${out}/eval_${name}_seed${seed}" \
+      --targets="${out}/targets.json" --threads="${THREADS:-1}" \
       > "${out}/table_${name}_seed${seed}.txt"
   rows+=("${name}_seed${seed}")
 }
@@ -175,14 +178,17 @@ done
 {
   printf "%-32s" "row"
   awk '/^obj [0-9]+ /{printf " %7s", "obj" $2} /^all instances/{printf " %7s", "all"}
-       /^[0-9]+-[0-9]+%/{printf " %7s", $1}' "${out}/table_${rows[0]}.txt"
+       /^[0-9]+-[0-9]+%/{printf " %7s", $1} /^all targets/{printf " %7s", "AR"}' \
+    "${out}/table_${rows[0]}.txt"
   echo
   for row in "${rows[@]}"; do
     printf "%-32s" "${row}"
     awk '/^obj [0-9]+ /{printf " %7.1f", $NF} /^all instances/{printf " %7.1f", $NF}
-         /^[0-9]+-[0-9]+%/{printf " %7.1f", $NF}' "${out}/table_${row}.txt"
+         /^[0-9]+-[0-9]+%/{printf " %7.1f", $NF}
+         /^all targets/{printf " %7.3f", $NF}' "${out}/table_${row}.txt"
     echo
   done
-  echo "(percent correct; the paper's largest gain is in the 50-60% bin)"
+  echo "(percent correct; the paper's largest gain is in the 50-60% bin;"
+  echo " AR: BOP 2019's average recall of VSD, MSSD and MSPD, docs/bop19.md)"
 } | tee "${out}/table.txt"
 echo "paper_experiment.sh: done in $(( $(date +%s) - start )) s; ${out}/table.txt"

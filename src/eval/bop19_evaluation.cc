@@ -218,7 +218,7 @@ std::string FormatBop19Table(const Bop19Score& score) {
     out << line;
   };
   for (const auto& [obj_id, recalls] : score.objects) {
-    row("obj " + std::to_string(obj_id), recalls);
+    row("object " + std::to_string(obj_id), recalls);
   }
   row("all targets", score.all);
   return out.str();
