@@ -251,34 +251,31 @@ class Chain {
     return record;
   }
 
-  // A stage run in this process.
+  // A stage run in this process; work() runs again when it was done before
+  // (it must re-read what it made), its first record kept.
   template <typename Work>
   void RunHere(const std::string& name, Work work) {
     ++done_;
-    const std::string path = records_ + "/" + name + ".json";
+    const bool reused = StageDone(name, records_);
     std::fprintf(stderr, "\n== stage %d/%d %s%s\n", done_, num_stages_,
-                 name.c_str(),
-                 fs::is_regular_file(path) ? ": done before, reused" : "");
+                 name.c_str(), reused ? ": done before, reused" : "");
+    if (reused) {
+      work();
+      records_list_.push_back(ReadStageRecord(name, records_));
+      return;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    work();
     StageRecord record;
     record.name = name;
     record.command = "(in posesynth_train_models)";
-    if (!fs::is_regular_file(path)) {
-      const auto start = std::chrono::steady_clock::now();
-      work();
-      record.wall_s = std::chrono::duration<double>(
-                          std::chrono::steady_clock::now() - start)
-                          .count();
-      struct rusage usage {};
-      getrusage(RUSAGE_SELF, &usage);
-      record.peak_rss_mb = usage.ru_maxrss / 1024.0;
-      std::ostringstream json;
-      json << "{\"name\": \"" << name << "\", \"command\": \"" << record.command
-           << "\", \"wall_s\": " << record.wall_s
-           << ", \"peak_rss_mb\": " << record.peak_rss_mb << "}\n";
-      WriteFileAtomically(path, json.str());
-    } else {
-      work();  // idempotent: re-reads what it made
-    }
+    record.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    struct rusage usage {};
+    getrusage(RUSAGE_SELF, &usage);
+    record.peak_rss_mb = usage.ru_maxrss / 1024.0;  // KiB
+    WriteStageRecord(record, records_);
     records_list_.push_back(record);
   }
 

@@ -63,6 +63,21 @@ std::string QuoteCommand(const std::vector<std::string>& argv) {
   return command;
 }
 
+void WriteStageRecord(const StageRecord& record,
+                      const std::string& records_dir) {
+  const nlohmann::json json = {{"name", record.name},
+                               {"command", record.command},
+                               {"wall_s", record.wall_s},
+                               {"peak_rss_mb", record.peak_rss_mb}};
+  WriteFileAtomically(RecordPath(record.name, records_dir),
+                      json.dump(2) + "\n");
+}
+
+StageRecord ReadStageRecord(const std::string& name,
+                            const std::string& records_dir) {
+  return ReadRecord(RecordPath(name, records_dir));
+}
+
 bool StageDone(const std::string& name, const std::string& records_dir) {
   return fs::is_regular_file(RecordPath(name, records_dir));
 }
@@ -122,11 +137,7 @@ StageRecord RunStage(const Stage& stage, const std::string& records_dir) {
   record.command = command;
   record.wall_s = wall_s;
   record.peak_rss_mb = usage.ru_maxrss / 1024.0;  // ru_maxrss is in KiB
-  const nlohmann::json json = {{"name", record.name},
-                               {"command", record.command},
-                               {"wall_s", record.wall_s},
-                               {"peak_rss_mb", record.peak_rss_mb}};
-  WriteFileAtomically(record_path, json.dump(2) + "\n");
+  WriteStageRecord(record, records_dir);
   return record;
 }
 

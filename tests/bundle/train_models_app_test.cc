@@ -202,7 +202,11 @@ TEST_F(TrainModelsAppTest, KilledRunResumesAndReusesFinishedStages) {
   EXPECT_NE(log.find("generate_forest_tables: done before, reused"),
             std::string::npos);
   if (!killed) GTEST_LOG_(INFO) << "the first run had finished before the kill";
-  EXPECT_NO_THROW(ModelBundle::Load(output));
+  const ModelBundle resumed = ModelBundle::Load(output);
+  // The stages of the first run keep their records: the import's time.
+  ASSERT_FALSE(resumed.manifest().stages.empty());
+  EXPECT_EQ(resumed.manifest().stages[0].name, "import_models");
+  EXPECT_GT(resumed.manifest().stages[0].wall_s, 0.0);
   // Run again: refused, as the folder holds a bundle now.
   EXPECT_EQ(
       testing::RunProgram(kTrain, TrainFlags(output), *dir_ + "/killed_3.log"),

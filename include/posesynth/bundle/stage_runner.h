@@ -30,4 +30,12 @@ StageRecord RunStage(const Stage& stage, const std::string& records_dir);
 // Whether RunStage would reuse the stage's record.
 bool StageDone(const std::string& name, const std::string& records_dir);
 
+// records_dir/<name>.json, written atomically, and read back (throws
+// posesynth::Error naming a record that cannot be read): for a stage that
+// runs inside the calling program.
+void WriteStageRecord(const StageRecord& record,
+                      const std::string& records_dir);
+StageRecord ReadStageRecord(const std::string& name,
+                            const std::string& records_dir);
+
 }  // namespace posesynth
