@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -228,10 +229,17 @@ int Run(const std::optional<ModelBundle>& bundle) {
   }
   std::printf("%s", TimingTable(SummarizeTiming(run.instances)).c_str());
 
+  const std::string models_info = FLAGS_dataset + "/models/models_info.json";
   if (FLAGS_report_accuracy && estimates.empty() && failures.empty()) {
     // A shard, or frames, without an annotated instance of the objects.
     LOG(WARNING) << "no annotated instance of the objects in these frames: "
                     "no accuracy to report";
+  } else if (FLAGS_report_accuracy && bundle &&
+             !std::filesystem::is_regular_file(models_info)) {
+    // The errors are measured on the dataset's own models_eval/ meshes.
+    LOG(WARNING) << models_info
+                 << " missing: no accuracy to report (the bundle's models "
+                    "estimated; posesynth_eval needs the dataset's)";
   } else if (FLAGS_report_accuracy) {
     // Percent correct per object and per 10% occlusion bin (Krull et al.
     // 2015, Sec. 4.1 and Fig. 5) over this run's frames, as posesynth_eval

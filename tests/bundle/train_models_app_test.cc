@@ -179,6 +179,25 @@ TEST_F(TrainModelsAppTest, FlagsGivenOverrideTheBundle) {
   EXPECT_EQ(log.find("--num_hypotheses=20"), std::string::npos);
 }
 
+TEST_F(TrainModelsAppTest, EstimatesADatasetWithoutModelsOfItsOwn) {
+  ASSERT_EQ(*status_, 0);
+  const std::string data = *dir_ + "/frames_only";
+  fs::copy(ValidationData(), data, fs::copy_options::recursive);
+  fs::remove_all(data + "/models");
+  fs::remove_all(data + "/models_eval");
+  const std::string log = *dir_ + "/frames_only.log";
+  ASSERT_EQ(testing::RunProgram(kEstimate,
+                                "--bundle=" + Bundle() + " --dataset=" + data +
+                                    " --split=val --max_frames=1 --output=" +
+                                    *dir_ + "/frames_only.csv",
+                                log),
+            0)
+      << ReadText(log);
+  EXPECT_EQ(ReadBopResults(*dir_ + "/frames_only.csv").size(), 3u);
+  EXPECT_NE(ReadText(log).find("missing: no accuracy to report"),
+            std::string::npos);
+}
+
 TEST_F(TrainModelsAppTest, KilledRunResumesAndReusesFinishedStages) {
   const std::string output = *dir_ + "/killed";
   const std::string flags = TrainFlags(output) + " --objects=1";
