@@ -6,13 +6,17 @@
 # the bundle's own validation figures beside the held-out ones
 # (docs/bundles.md).
 #
-#   bash scripts/bundle_benchmark.sh BUNDLE [OUT] [TABLES] [SEED]
+#   bash scripts/bundle_benchmark.sh BUNDLE [OUT] [TABLES] [SEED] [CLUTTER]
+#
+# CLUTTER: the BOP roots whose models clutter the tables (data/lmo; for a
+# bundle of LM-O objects, data/lm_extra).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bundle="$1"
 out="${2:-${bundle}_benchmark}"
 tables="${3:-40}"
 seed="${4:-9001}"
+clutter="${5:-data/lmo}"
 bin="${POSESYNTH_BUILD_DIR:-build}"
 export LP_NUM_THREADS=0 OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 ids="$(python3 -c "import json,sys; print(','.join(str(o['obj_id']) for o in json.load(open(sys.argv[1]))['objects']))" "${bundle}/bundle.json")"
@@ -21,7 +25,7 @@ mkdir -p "${out}"
   --synth_split_name=heldout --synth_num_scenes="${tables}" \
   --synth_images_per_scene=1 --synth_seed="${seed}" \
   --synth_models_root="${bundle}" --synth_obj_ids="${ids}" \
-  --synth_distractor_roots=data/lmo --synth_output_dir="${out}/data" \
+  --synth_distractor_roots="${clutter}" --synth_output_dir="${out}/data" \
   > "${out}/generate.log" 2>&1
 "${bin}/posesynth_estimate" --bundle="${bundle}" --dataset="${out}/data" \
   --split=heldout --threads="$(nproc)" --output="${out}/results.csv" \
