@@ -180,10 +180,7 @@ int Run() {
 
   std::cout << "\n" << posesynth::FormatSummaryTable(summary) << "\n";
   if (bop19) {
-    posesynth::Bop19Thresholds thresholds;
-    thresholds.vsd_delta_mm = FLAGS_vsd_delta_mm;
-    posesynth::WriteBop19ErrorsCsv(FLAGS_out + "/bop19_errors.csv", *bop19,
-                                   thresholds);
+    posesynth::WriteBop19ErrorsCsv(FLAGS_out + "/bop19_errors.csv", *bop19);
     posesynth::WriteRecallPlot(FLAGS_out + "/recall_vs_threshold.png",
                                bop19->score);
     std::cout << posesynth::FormatBop19Table(bop19->score) << "\n"

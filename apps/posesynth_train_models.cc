@@ -130,17 +130,14 @@ std::string Request(const std::vector<int>& obj_ids) {
   text << "\nmesh_unit=" << FLAGS_mesh_unit
        << "\nmax_render_triangles=" << FLAGS_max_render_triangles
        << "\nbudget=" << FLAGS_budget << "\nseed=" << FLAGS_seed << "\n";
-  for (const char* name :
-       {"bundle_forest_tables", "bundle_forest_trees", "bundle_forest_features",
-        "bundle_forest_object_px", "bundle_forest_background_px",
-        "bundle_cnn_train_tables", "bundle_cnn_val_tables", "bundle_cnn_steps",
-        "bundle_cnn_validation_interval", "bundle_cnn_val_images",
-        "bundle_residual_weights", "bundle_residual_frames",
-        "bundle_validation_tables", "bundle_num_hypotheses",
-        "bundle_inlier_num_refined", "distractor_roots"}) {
-    std::string value;
-    gflags::GetCommandLineOption(name, &value);
-    text << name << "=" << value << "\n";
+  // The budget's sizes (every --bundle_* flag, in gflags' order) and the
+  // clutter.
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const gflags::CommandLineFlagInfo& flag : flags) {
+    if (flag.name.rfind("bundle_", 0) == 0 || flag.name == "distractor_roots") {
+      text << flag.name << "=" << flag.current_value << "\n";
+    }
   }
   return text.str();
 }

@@ -114,11 +114,9 @@ std::vector<ImportedObject> ImportModels(const ModelImportOptions& options,
       mesh = std::move(imported_mesh.mesh);
       object.color_source = imported_mesh.color_source;
     }
-    ModelInfo info = ModelInfoFromMesh(mesh);
-    if (bop) {
-      // The source's diameter and symmetries: BOP's own definitions.
-      info = source_info.at(obj_id);
-    }
+    // A BOP folder's diameter and symmetries are BOP's own definitions.
+    const ModelInfo info =
+        bop ? source_info.at(obj_id) : ModelInfoFromMesh(mesh);
     object.object.obj_id = obj_id;
     object.object.name = bop ? BopMeshName(obj_id).substr(0, 10)
                              : sources.at(obj_id).stem().string();

@@ -31,6 +31,7 @@ Bop19Evaluation EvaluateBop19(const BopDataset& dataset,
                               const Bop19Options& options,
                               const DepthRendererFactory& make_renderer) {
   Bop19Evaluation evaluation;
+  evaluation.thresholds = options.thresholds;
   evaluation.num_estimates = static_cast<int>(estimates.size());
   std::set<int> target_objects;
   std::set<Key> target_keys;
@@ -182,8 +183,8 @@ Bop19Evaluation EvaluateBop19(const BopDataset& dataset,
 }
 
 void WriteBop19ErrorsCsv(const std::string& path,
-                         const Bop19Evaluation& evaluation,
-                         const Bop19Thresholds& thresholds) {
+                         const Bop19Evaluation& evaluation) {
+  const Bop19Thresholds& thresholds = evaluation.thresholds;
   std::ostringstream out;
   out.precision(10);
   out << "scene_id,im_id,obj_id,est_rank,score,gt_index,gt_valid";

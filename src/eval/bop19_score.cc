@@ -83,15 +83,12 @@ Bop19Recalls Recalls(const std::vector<const TargetErrors*>& targets,
                                                          : 0.0);
   }
   if (!recalls.vsd.recalls.empty()) {
-    recalls.vsd_over_taus.average_recall =
-        std::accumulate(recalls.vsd.recalls.begin(), recalls.vsd.recalls.end(),
-                        0.0) /
-        recalls.vsd.recalls.size();
     recalls.vsd.average_recall =
         std::accumulate(recalls.vsd.recalls.begin(), recalls.vsd.recalls.end(),
                         0.0) /
         recalls.vsd.recalls.size();
   }
+  recalls.vsd_over_taus.average_recall = recalls.vsd.average_recall;
   recalls.mssd = Curve(
       targets, recalls.num_targets, thresholds.mssd_correct,
       [](const TargetErrors& t, double th) { return th * t.diameter_mm; },

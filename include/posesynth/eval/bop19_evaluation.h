@@ -37,6 +37,7 @@ struct Bop19Options {
 // image's depth), MSSD and MSPD (symmetries of models_info.json); the
 // scores of ScoreBop19.
 struct Bop19Evaluation {
+  Bop19Thresholds thresholds;         // the options' (VSD's taus name columns)
   std::vector<TargetErrors> targets;  // in the targets file's order
   Bop19Score score;
   int num_estimates = 0;               // read
@@ -64,8 +65,7 @@ Bop19Evaluation EvaluateBop19(const BopDataset& dataset,
 // est_rank 0 for the target's highest score. Throws posesynth::Error when the
 // file cannot be written.
 void WriteBop19ErrorsCsv(const std::string& path,
-                         const Bop19Evaluation& evaluation,
-                         const Bop19Thresholds& thresholds);
+                         const Bop19Evaluation& evaluation);
 
 // The printed table: AR_VSD, AR_MSSD, AR_MSPD and AR per object and for
 // all targets.
