@@ -15,17 +15,15 @@ ObjectRenderer::ObjectRenderer(int max_window_px, int max_triangles)
 
 ObjectRenderer::~ObjectRenderer() = default;
 
-int ObjectRenderer::MeshId(const ObjectModel& model) {
+WindowRasterizer& ObjectRenderer::RasterizerOf(const ObjectModel& model) {
   const auto key = std::make_tuple(model.obj_id, model.mesh.vertices_mm.size(),
                                    model.mesh.triangles.size());
-  const auto found = mesh_ids_.find(key);
-  if (found != mesh_ids_.end()) return found->second;
-  if (!renderer_) {
-    renderer_ = std::make_unique<Renderer>(max_window_px_, max_window_px_);
+  std::unique_ptr<WindowRasterizer>& rasterizer = rasterizers_[key];
+  if (!rasterizer) {
+    rasterizer = std::make_unique<WindowRasterizer>(
+        Decimate(model.mesh, max_triangles_));
   }
-  const int id = renderer_->AddMesh(Decimate(model.mesh, max_triangles_));
-  mesh_ids_.emplace(key, id);
-  return id;
+  return *rasterizer;
 }
 
 RenderOutput ObjectRenderer::Render(const Camera& camera,
@@ -38,11 +36,7 @@ RenderOutput ObjectRenderer::Render(const Camera& camera,
                 std::to_string(window.output_height) + " px exceeds " +
                 std::to_string(max_window_px_) + " px");
   }
-  RenderObject object;
-  object.mesh_id = MeshId(model);
-  object.pose = pose;
-  object.label = 1;
-  return renderer_->RenderCrop(camera, {object}, window);
+  return RasterizerOf(model).Render(camera, pose, window);
 }
 
 }  // namespace posesynth

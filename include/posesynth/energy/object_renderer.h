@@ -8,13 +8,16 @@
 #include "posesynth/core/pose.h"
 #include "posesynth/io/object_model.h"
 #include "posesynth/render/renderer.h"
+#include "posesynth/render/window_rasterizer.h"
 
 namespace posesynth {
 
 // Renders one object model at a pose in a window of the image (the
-// synthesis step of analysis-by-synthesis). Meshes are decimated to at most
-// max_triangles (rendering costs about 0.12 us per triangle) and uploaded
-// once per model, keyed by obj_id and mesh size. Owns an OpenGL context: one
+// synthesis step of analysis-by-synthesis): depth, object coordinates and
+// label, no colour. Meshes are decimated to at most max_triangles once per
+// model, keyed by obj_id and mesh size. The renders are WindowRasterizer's,
+// which draws what Renderer (OSMesa) draws (render/window_rasterizer.h) at a
+// fraction of llvmpipe's cost per window (docs/performance.md). One
 // instance per thread.
 class ObjectRenderer {
  public:
@@ -31,12 +34,12 @@ class ObjectRenderer {
   int max_window_px() const { return max_window_px_; }
 
  private:
-  int MeshId(const ObjectModel& model);
+  WindowRasterizer& RasterizerOf(const ObjectModel& model);
 
   int max_window_px_;
   int max_triangles_;
-  std::unique_ptr<Renderer> renderer_;  // made on first use
-  std::map<std::tuple<int, size_t, size_t>, int> mesh_ids_;
+  std::map<std::tuple<int, size_t, size_t>, std::unique_ptr<WindowRasterizer>>
+      rasterizers_;
 };
 
 }  // namespace posesynth
