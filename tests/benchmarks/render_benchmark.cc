@@ -2,7 +2,9 @@
 // cut-out, energy/window.h's ObjectWindow) and the full 640x480 image, for a
 // real LM-O model (obj_000005, the watering can, 45,666 triangles) decimated
 // to about 2k, 10k and 40k triangles, with one renderer in one thread or two
-// renderers in two threads at once (items_per_second is the total).
+// renderers in two threads at once (items_per_second is the total); and the
+// same window drawn by WindowRasterizer, which the energies use, at 100 and
+// 128 px (Brachmann's window) and 200 px (inlier refinement's).
 //
 //   build/tests/render_benchmark --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
@@ -17,6 +19,7 @@
 #include "posesynth/io/mesh.h"
 #include "posesynth/render/render_allocator.h"
 #include "posesynth/render/renderer.h"
+#include "posesynth/render/window_rasterizer.h"
 
 namespace posesynth {
 namespace {
@@ -76,6 +79,34 @@ void RunRenders(benchmark::State& state, bool window_only) {
 void BM_RenderWindow100(benchmark::State& state) { RunRenders(state, true); }
 void BM_RenderFull640x480(benchmark::State& state) { RunRenders(state, false); }
 
+// WindowRasterizer in a window of state.range(1) px a side.
+void BM_RasterizeWindow(benchmark::State& state) {
+  const Mesh& mesh = DecimatedModel(static_cast<int>(state.range(0)));
+  const Camera camera = LmoCamera();
+  const Pose pose = BenchmarkPose();
+  const RenderWindow window =
+      ObjectWindow(camera, pose, kDiameterMm, static_cast<int>(state.range(1)));
+  WindowRasterizer rasterizer(mesh);
+  const int pixels =
+      cv::countNonZero(rasterizer.Render(camera, pose, window).label);
+  for (auto _ : state) {
+    RenderOutput out = rasterizer.Render(camera, pose, window);
+    benchmark::DoNotOptimize(out.depth_mm.data);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["triangles"] =
+      benchmark::Counter(mesh.num_triangles(), benchmark::Counter::kAvgThreads);
+  state.counters["object_px"] =
+      benchmark::Counter(pixels, benchmark::Counter::kAvgThreads);
+}
+
+BENCHMARK(BM_RasterizeWindow)
+    ->ArgNames({"max_triangles", "window_px"})
+    ->ArgsProduct({{2000, 10000, 40000}, {100, 128, 200}})
+    ->Threads(1)
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderWindow100)
     ->ArgName("max_triangles")
     ->Arg(2000)

@@ -207,6 +207,82 @@ TEST(WindowRasterizerTest, ClipsAtTheNearPlane) {
       0);
 }
 
+// A cube of side 2 half_mm centred on the origin, its 12 triangles wound
+// counter-clockwise seen from outside.
+Mesh CubeMesh(float half_mm) {
+  Mesh cube;
+  for (int i = 0; i < 8; ++i) {
+    cube.vertices_mm.emplace_back(i & 1 ? half_mm : -half_mm,
+                                  i & 2 ? half_mm : -half_mm,
+                                  i & 4 ? half_mm : -half_mm);
+  }
+  cube.triangles = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6},
+                    {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
+                    {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return cube;
+}
+
+// Culling the back faces of a closed mesh changes no pixel: the cube, the
+// cube wound the other way and the cube made open by one more triangle
+// (far outside the window, so drawn two-sided) render the same.
+TEST(WindowRasterizerTest, CullsAClosedMeshsBackFacesWithoutChangingTheRender) {
+  const Camera camera = LmoCamera();
+  const Mesh cube = CubeMesh(40);
+  Mesh reversed = cube;
+  for (Eigen::Vector3i& t : reversed.triangles) std::swap(t[1], t[2]);
+  Mesh open = cube;
+  open.vertices_mm.push_back({5000, 5000, 0});
+  open.vertices_mm.push_back({5001, 5000, 0});
+  open.vertices_mm.push_back({5000, 5001, 0});
+  open.triangles.push_back({8, 9, 10});
+  WindowRasterizer culled(cube), culled_reversed(reversed), two_sided(open);
+  EXPECT_TRUE(culled.culls_back_faces());
+  EXPECT_TRUE(culled_reversed.culls_back_faces());
+  EXPECT_FALSE(two_sided.culls_back_faces());
+  Rng rng(11);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Vector3d axis = Eigen::Vector3d::Random().normalized();
+    const Pose pose(
+        Eigen::AngleAxisd(rng.Uniform(0, 3.0), axis).toRotationMatrix(),
+        Eigen::Vector3d(rng.Uniform(-30, 30), rng.Uniform(-30, 30),
+                        rng.Uniform(400, 900)));
+    const RenderWindow window =
+        WindowAround(camera, pose.translation_mm(), 150, 128);
+    const RenderOutput expected = two_sided.Render(camera, pose, window);
+    ASSERT_GT(cv::countNonZero(expected.label), 100) << "trial " << trial;
+    for (WindowRasterizer* rasterizer : {&culled, &culled_reversed}) {
+      const RenderOutput actual = rasterizer->Render(camera, pose, window);
+      EXPECT_EQ(cv::norm(actual.label, expected.label, cv::NORM_INF), 0)
+          << "trial " << trial;
+      // Where a back face meets a front face on the silhouette, the two
+      // interpolate the shared edge's depth to float rounding.
+      EXPECT_LT(cv::norm(actual.depth_mm, expected.depth_mm, cv::NORM_INF),
+                0.01)
+          << "trial " << trial;
+    }
+  }
+}
+
+// A triangle reaching far beyond the window (here a million pixels) is cut
+// to the guard band and still covers the window exactly.
+TEST(WindowRasterizerTest, ClipsHugeTrianglesToTheGuardBand) {
+  const Camera camera(100, 100, 50, 50, 100, 100);
+  const Mesh plate =
+      PlateMesh(-5e6, -5e6, 5e6, 5e6, 0, Eigen::Vector3f::Ones());
+  WindowRasterizer rasterizer(plate);
+  RenderWindow window;
+  window.width = window.height = 100;
+  window.output_width = window.output_height = 100;
+  const Pose pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, 500));
+  const RenderOutput out = rasterizer.Render(camera, pose, window);
+  EXPECT_EQ(cv::countNonZero(out.label), 100 * 100);
+  for (int row = 0; row < 100; row += 9) {
+    for (int col = 0; col < 100; col += 9) {
+      EXPECT_NEAR(out.depth_mm.at<float>(row, col), 500.0f, 1e-3f);
+    }
+  }
+}
+
 TEST(WindowRasterizerTest, RejectsBadMeshesAndEmptyWindows) {
   EXPECT_THROW(WindowRasterizer{Mesh()}, Error);
   Mesh bad = PlateMesh(0, 0, 1, 1, 0, Eigen::Vector3f::Ones());
