@@ -1,8 +1,12 @@
 #include "posesynth/estimate/dataset_estimation.h"
 
+#include <algorithm>
+#include <chrono>
 #include <memory>
+#include <mutex>
 
 #include "posesynth/core/error.h"
+#include "posesynth/core/parallel_for.h"
 #include "posesynth/core/rng.h"
 
 namespace posesynth {
@@ -27,59 +31,108 @@ std::vector<std::string> DatasetEstimates::Failures() const {
   return failures;
 }
 
+namespace {
+
+// The instance gt_index of `predicted`, estimated on `thread`.
+InstanceEstimate EstimateInstance(const PredictedFrame& predicted, int g,
+                                  Rng rng, EstimatorThread* thread) {
+  const Frame& frame = *predicted.frame;
+  const GroundTruthInstance& truth = frame.gt[g];
+  InstanceEstimate instance;
+  instance.gt_index = g;
+  instance.result.scene_id = frame.scene_id;
+  instance.result.im_id = frame.im_id;
+  instance.result.obj_id = truth.obj_id;
+  instance.forest_s = predicted.forest_s;
+  if (thread->before_instance) thread->before_instance(truth);
+  try {
+    const EstimateResult estimate =
+        thread->estimator->Estimate(predicted.ObservationOf(g), rng);
+    instance.estimated = true;
+    instance.stats = estimate.stats;
+    instance.result.pose = estimate.estimate.pose;
+    instance.result.score = -estimate.estimate.energy;
+  } catch (const Error& error) {
+    instance.failure = error.what();
+  }
+  return instance;
+}
+
+// The estimator threads, made once, lent to the workers of one frame at a
+// time.
+class EstimatorPool {
+ public:
+  EstimatorPool(int size, const EstimatorThreadFactory& make_thread) {
+    for (int i = 0; i < size; ++i) {
+      threads_.push_back(std::make_unique<EstimatorThread>(make_thread()));
+      if (!threads_.back()->estimator) {
+        throw Error("EstimateDataset: the thread factory made no estimator");
+      }
+      free_.push_back(threads_.back().get());
+    }
+  }
+  EstimatorThread* Borrow() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    EstimatorThread* thread = free_.back();
+    free_.pop_back();
+    return thread;
+  }
+  void Return(EstimatorThread* thread) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(thread);
+  }
+  EstimatorThread& front() { return *threads_.front(); }
+
+ private:
+  std::vector<std::unique_ptr<EstimatorThread>> threads_;
+  std::vector<EstimatorThread*> free_;
+  std::mutex mutex_;
+};
+
+}  // namespace
+
 DatasetEstimates EstimateDataset(const DatasetRunInputs& inputs,
                                  const std::vector<FrameToRun>& frames,
                                  uint64_t seed,
                                  const EstimatorThreadFactory& make_thread) {
-  // Each frame's instances, written by the one thread that runs the frame.
-  std::vector<std::vector<InstanceEstimate>> per_frame(frames.size());
-  RunFrames(inputs, frames, [&]() -> FrameWorker {
-    auto thread = std::make_shared<EstimatorThread>(make_thread());
-    if (!thread->estimator) {
-      throw Error("EstimateDataset: the thread factory made no estimator");
-    }
-    return [&per_frame, seed, thread](const PredictedFrame& predicted) {
-      const Frame& frame = *predicted.frame;
-      Rng rng = Rng(seed).Fork(static_cast<uint64_t>(predicted.id->index));
-      std::vector<InstanceEstimate>& instances = per_frame[predicted.position];
-      for (const int g : predicted.gt_indices) {
-        const GroundTruthInstance& truth = frame.gt[g];
-        InstanceEstimate instance;
-        instance.gt_index = g;
-        instance.result.scene_id = frame.scene_id;
-        instance.result.im_id = frame.im_id;
-        instance.result.obj_id = truth.obj_id;
-        instance.forest_s = predicted.forest_s;
-        if (thread->before_instance) thread->before_instance(truth);
-        try {
-          const EstimateResult estimate =
-              thread->estimator->Estimate(predicted.ObservationOf(g), rng);
-          instance.estimated = true;
-          instance.stats = estimate.stats;
-          instance.result.pose = estimate.estimate.pose;
-          instance.result.score = -estimate.estimate.energy;
-        } catch (const Error& error) {
-          instance.failure = error.what();
-        }
-        instances.push_back(instance);
-      }
-      // BOP's time is per image: the forest plus every estimate in it.
-      double image_s = predicted.forest_s;
-      for (const InstanceEstimate& instance : instances) {
-        if (instance.estimated) image_s += instance.stats.total_s();
-      }
-      for (InstanceEstimate& instance : instances) {
-        instance.result.time_s = image_s;
-      }
-      if (thread->after_frame) thread->after_frame(frame, instances);
-    };
-  });
+  const int num_threads = std::max(1, inputs.num_threads);
+  EstimatorPool pool(num_threads, make_thread);
   DatasetEstimates estimates;
-  for (std::vector<InstanceEstimate>& instances : per_frame) {
+  RunFramesInTurn(inputs, frames, [&](const PredictedFrame& predicted) {
+    const auto start = std::chrono::steady_clock::now();
+    const Rng frame_rng =
+        Rng(seed).Fork(static_cast<uint64_t>(predicted.id->index));
+    const std::vector<int>& selected = predicted.gt_indices;
+    std::vector<InstanceEstimate> instances(selected.size());
+    ParallelFor(static_cast<int64_t>(selected.size()), num_threads,
+                [&]() -> ItemWorker {
+                  // Returned to the pool when the worker is destroyed.
+                  std::shared_ptr<EstimatorThread> thread(
+                      pool.Borrow(), [&pool](EstimatorThread* borrowed) {
+                        pool.Return(borrowed);
+                      });
+                  return [&, thread](int64_t k) {
+                    const int g = selected[static_cast<size_t>(k)];
+                    instances[static_cast<size_t>(k)] = EstimateInstance(
+                        predicted, g, frame_rng.Fork(static_cast<uint64_t>(g)),
+                        thread.get());
+                  };
+                });
+    // BOP's time is per image, wall time: the forest and every estimate.
+    const double image_s =
+        predicted.forest_s +
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+    for (InstanceEstimate& instance : instances) {
+      instance.result.time_s = image_s;
+    }
+    if (pool.front().after_frame) {
+      pool.front().after_frame(*predicted.frame, instances);
+    }
     for (InstanceEstimate& instance : instances) {
       estimates.instances.push_back(std::move(instance));
     }
-  }
+  });
   return estimates;
 }
 

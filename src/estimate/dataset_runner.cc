@@ -140,51 +140,73 @@ std::vector<int> SelectedInstances(const FrameToRun& id, const Frame& frame,
   return selected;
 }
 
+void CheckInputs(const DatasetRunInputs& inputs) {
+  if (!inputs.dataset || !inputs.forest || !inputs.models) {
+    throw Error("RunFrames needs a dataset, a forest and the objects' models");
+  }
+}
+
+std::unique_ptr<ProgressBar> MakeProgressBar(
+    const DatasetRunInputs& inputs, const std::vector<FrameToRun>& frames) {
+  if (inputs.progress_label.empty()) return nullptr;
+  return std::make_unique<ProgressBar>(static_cast<int64_t>(frames.size()),
+                                       inputs.progress_label, "img");
+}
+
+// Loads frames[item], predicts it with the forest on forest_threads threads
+// and hands it to `work`.
+void RunFrame(const DatasetRunInputs& inputs,
+              const std::vector<FrameToRun>& frames, int64_t item,
+              int forest_threads, const FrameWorker& work) {
+  const BopDataset& dataset = *inputs.dataset;
+  const FrameToRun& id = frames[static_cast<size_t>(item)];
+  const Frame frame = dataset.LoadFrame(inputs.split, id.scene_id, id.im_id);
+  if (frame.depth_mm.empty() || frame.rgb.empty()) {
+    throw Error(dataset.ScenePath(inputs.split, id.scene_id) + " image " +
+                std::to_string(id.im_id) + ": needs rgb and depth");
+  }
+  PredictedFrame predicted;
+  predicted.gt_indices = SelectedInstances(id, frame, *inputs.models);
+  const auto forest_start = std::chrono::steady_clock::now();
+  const ForestPrediction prediction =
+      inputs.forest->Predict(frame.rgb, frame.depth_mm, forest_threads);
+  predicted.forest_s = std::chrono::duration<double>(
+                           std::chrono::steady_clock::now() - forest_start)
+                           .count();
+  predicted.position = static_cast<size_t>(item);
+  predicted.id = &id;
+  predicted.frame = &frame;
+  predicted.prediction = &prediction;
+  predicted.models = inputs.models;
+  work(predicted);
+}
+
 }  // namespace
 
 void RunFrames(const DatasetRunInputs& inputs,
                const std::vector<FrameToRun>& frames,
                const std::function<FrameWorker()>& make_worker) {
-  if (!inputs.dataset || !inputs.forest || !inputs.models) {
-    throw Error("RunFrames needs a dataset, a forest and the objects' models");
-  }
-  const BopDataset& dataset = *inputs.dataset;
-  std::unique_ptr<ProgressBar> progress;
-  if (!inputs.progress_label.empty()) {
-    progress = std::make_unique<ProgressBar>(
-        static_cast<int64_t>(frames.size()), inputs.progress_label, "img");
-  }
+  CheckInputs(inputs);
+  const std::unique_ptr<ProgressBar> progress = MakeProgressBar(inputs, frames);
   ParallelFor(static_cast<int64_t>(frames.size()), inputs.num_threads,
               [&]() -> ItemWorker {
                 const FrameWorker work = make_worker();
                 return [&, work](int64_t item) {
-                  const FrameToRun& id = frames[static_cast<size_t>(item)];
-                  const Frame frame =
-                      dataset.LoadFrame(inputs.split, id.scene_id, id.im_id);
-                  if (frame.depth_mm.empty() || frame.rgb.empty()) {
-                    throw Error(dataset.ScenePath(inputs.split, id.scene_id) +
-                                " image " + std::to_string(id.im_id) +
-                                ": needs rgb and depth");
-                  }
-                  PredictedFrame predicted;
-                  predicted.gt_indices =
-                      SelectedInstances(id, frame, *inputs.models);
-                  const auto forest_start = std::chrono::steady_clock::now();
-                  const ForestPrediction prediction =
-                      inputs.forest->Predict(frame.rgb, frame.depth_mm, 1);
-                  predicted.forest_s =
-                      std::chrono::duration<double>(
-                          std::chrono::steady_clock::now() - forest_start)
-                          .count();
-                  predicted.position = static_cast<size_t>(item);
-                  predicted.id = &id;
-                  predicted.frame = &frame;
-                  predicted.prediction = &prediction;
-                  predicted.models = inputs.models;
-                  work(predicted);
+                  RunFrame(inputs, frames, item, 1, work);
                   if (progress) progress->Advance();
                 };
               });
+}
+
+void RunFramesInTurn(const DatasetRunInputs& inputs,
+                     const std::vector<FrameToRun>& frames,
+                     const FrameWorker& work) {
+  CheckInputs(inputs);
+  const std::unique_ptr<ProgressBar> progress = MakeProgressBar(inputs, frames);
+  for (int64_t item = 0; item < static_cast<int64_t>(frames.size()); ++item) {
+    RunFrame(inputs, frames, item, std::max(1, inputs.num_threads), work);
+    if (progress) progress->Advance();
+  }
 }
 
 }  // namespace posesynth

@@ -117,9 +117,10 @@ TEST_F(DatasetEstimationTest, EstimatesEachInstanceWithItsImagesTime) {
     EXPECT_EQ(instance.result.obj_id, kObjId);
     EXPECT_EQ(frame.gt.at(instance.gt_index).obj_id, kObjId);
     EXPECT_EQ(instance.stats.num_hypotheses, 32);
-    // One instance per image: its time is the forest's and its own.
-    EXPECT_DOUBLE_EQ(instance.result.time_s,
-                     instance.forest_s + instance.stats.total_s());
+    // One instance per image: its time, the image's wall time, holds the
+    // forest's and its own.
+    EXPECT_GE(instance.result.time_s,
+              instance.forest_s + instance.stats.total_s());
     EXPECT_GT(instance.forest_s, 0.0);
     EXPECT_TRUE(SamePose(results[k].pose, instance.result.pose));
   }

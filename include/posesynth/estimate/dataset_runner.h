@@ -106,4 +106,12 @@ void RunFrames(const DatasetRunInputs& inputs,
                const std::vector<FrameToRun>& frames,
                const std::function<FrameWorker()>& make_worker);
 
+// The frame loop for latency: the frames one after another, each loaded,
+// predicted by the forest on inputs.num_threads threads and handed to `work`
+// on the calling thread, which may share the frame's instances out to
+// threads of its own. Same errors and progress bar as RunFrames.
+void RunFramesInTurn(const DatasetRunInputs& inputs,
+                     const std::vector<FrameToRun>& frames,
+                     const FrameWorker& work);
+
 }  // namespace posesynth
