@@ -38,6 +38,18 @@ DEFINE_double(
     hypothesis_radius_diameters,
     posesynth::flag_defaults::kEstimator.hypotheses.sample_radius_diameters,
     "2nd and 3rd pixel within this many projected diameters");
+DEFINE_int32(preemptive_keep,
+             posesynth::flag_defaults::kEstimator.hypotheses.preemptive.keep,
+             "hypotheses of most consensus on sampled correspondences that "
+             "the energy scores (0: all; estimate/preemptive_ranking.h)");
+DEFINE_int32(
+    preemptive_samples,
+    posesynth::flag_defaults::kEstimator.hypotheses.preemptive.num_samples,
+    "correspondences the consensus of --preemptive_keep counts on");
+DEFINE_double(
+    preemptive_inlier_mm,
+    posesynth::flag_defaults::kEstimator.hypotheses.preemptive.inlier_mm,
+    "a correspondence within this distance of a hypothesis agrees with it");
 // Refinement (Brachmann et al. 2014, Sec. 3.3).
 DEFINE_string(refinement,
               posesynth::flag_defaults::kEstimator.refinement_scheme.c_str(),
@@ -185,6 +197,9 @@ inline PoseEstimatorConfig EstimatorConfigFromFlags() {
   config.hypotheses.max_residual_diameters =
       FLAGS_hypothesis_max_residual_diameters;
   config.hypotheses.sample_radius_diameters = FLAGS_hypothesis_radius_diameters;
+  config.hypotheses.preemptive.keep = FLAGS_preemptive_keep;
+  config.hypotheses.preemptive.num_samples = FLAGS_preemptive_samples;
+  config.hypotheses.preemptive.inlier_mm = FLAGS_preemptive_inlier_mm;
   config.refinement_scheme = FLAGS_refinement;
   config.refinement.inlier_num_refined = FLAGS_inlier_num_refined;
   config.refinement.inlier_threshold_mm = FLAGS_inlier_threshold_mm;

@@ -275,6 +275,9 @@ PoseEstimatorConfig ModelBundle::EstimatorConfig() const {
          &config.hypotheses.max_residual_diameters);
     real("hypothesis_radius_diameters",
          &config.hypotheses.sample_radius_diameters);
+    integer("preemptive_keep", &config.hypotheses.preemptive.keep);
+    integer("preemptive_samples", &config.hypotheses.preemptive.num_samples);
+    real("preemptive_inlier_mm", &config.hypotheses.preemptive.inlier_mm);
     config.refinement_scheme = Setting("refinement", config.refinement_scheme);
     RefinementConfig& r = config.refinement;
     integer("inlier_num_refined", &r.inlier_num_refined);

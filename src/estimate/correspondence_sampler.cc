@@ -88,21 +88,35 @@ bool CorrespondenceSampler::Correspondence(int col, int row, int tree,
   return true;
 }
 
-bool CorrespondenceSampler::Sample(
-    Rng& rng, std::vector<Eigen::Vector3d>* object_points_mm,
-    std::vector<Eigen::Vector3d>* camera_points_mm) {
-  if (empty()) return false;
-  const int num_trees = observation_.prediction->num_trees();
-  const int width = observation_.camera->width();
-  // First pixel ~ p(c | pixel): inverse of the cumulative distribution.
+void CorrespondenceSampler::DrawPixel(Rng& rng, int* col, int* row) const {
   const double u = rng.Uniform(0.0, cumulative_probability_.back());
   const size_t index = std::min(
       static_cast<size_t>(std::upper_bound(cumulative_probability_.begin(),
                                            cumulative_probability_.end(), u) -
                           cumulative_probability_.begin()),
       pixels_.size() - 1);
-  const int col0 = pixels_[index] % width;
-  const int row0 = pixels_[index] / width;
+  const int width = observation_.camera->width();
+  *col = pixels_[index] % width;
+  *row = pixels_[index] / width;
+}
+
+bool CorrespondenceSampler::SampleOne(Rng& rng, Eigen::Vector3d* object_mm,
+                                      Eigen::Vector3d* camera_mm) const {
+  if (empty()) return false;
+  int col = 0, row = 0;
+  DrawPixel(rng, &col, &row);
+  return Correspondence(
+      col, row, rng.UniformInt(0, observation_.prediction->num_trees() - 1),
+      object_mm, camera_mm);
+}
+
+bool CorrespondenceSampler::Sample(
+    Rng& rng, std::vector<Eigen::Vector3d>* object_points_mm,
+    std::vector<Eigen::Vector3d>* camera_points_mm) {
+  if (empty()) return false;
+  const int num_trees = observation_.prediction->num_trees();
+  int col0 = 0, row0 = 0;
+  DrawPixel(rng, &col0, &row0);
   Eigen::Vector3d object_mm, camera_mm;
   if (!Correspondence(col0, row0, rng.UniformInt(0, num_trees - 1), &object_mm,
                       &camera_mm)) {

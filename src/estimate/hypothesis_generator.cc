@@ -29,7 +29,8 @@ Hypotheses GenerateHypotheses(const Observation& observation,
       config.max_residual_diameters * observation.model->info.diameter_mm;
   HypothesisRansacReport<RigidTransformEstimator> report =
       HypothesisRansac<RigidTransformEstimator>(options, sampler, rng);
-  hypotheses.poses = std::move(report.models);
+  hypotheses.poses =
+      KeepMostConsistent(report.models, sampler, config.preemptive, rng);
   hypotheses.attempts = report.attempts;
   return hypotheses;
 }

@@ -31,8 +31,8 @@ class ModelBundleTest : public ::testing::Test {
     std::ofstream(root_ + "/models/obj_000003.ply") << "ply";
     std::ofstream(root_ + "/bundle.flags")
         << "# comment\n--forest=forest.bin\n--cnn_weights=cnn.pscnn\n"
-           "--energy=cnn\n--num_hypotheses=77\n--inlier_threshold_mm=12.5\n"
-           "--brachmann_depth_threshold_mm=33\n";
+           "--energy=cnn\n--num_hypotheses=77\n--preemptive_keep=40\n"
+           "--inlier_threshold_mm=12.5\n--brachmann_depth_threshold_mm=33\n";
     manifest_.objects = {{3, "mug", 120.0}};
     manifest_.forest_file = "forest.bin";
     manifest_.cnn_weight_files = {"cnn.pscnn"};
@@ -72,6 +72,7 @@ TEST_F(ModelBundleTest, LoadsFilesSettingsAndManifest) {
   EXPECT_DOUBLE_EQ(bundle.manifest().stages[0].peak_rss_mb, 300.0);
   const PoseEstimatorConfig estimator = bundle.EstimatorConfig();
   EXPECT_EQ(estimator.hypotheses.num_hypotheses, 77);
+  EXPECT_EQ(estimator.hypotheses.preemptive.keep, 40);
   EXPECT_DOUBLE_EQ(estimator.refinement.inlier_threshold_mm, 12.5);
   // Left out of the flagfile: the library's default.
   EXPECT_EQ(estimator.refinement.inlier_num_refined,

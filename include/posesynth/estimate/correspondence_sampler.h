@@ -33,11 +33,19 @@ class CorrespondenceSampler {
   bool Sample(Rng& rng, std::vector<Eigen::Vector3d>* object_points_mm,
               std::vector<Eigen::Vector3d>* camera_points_mm);
 
+  // One correspondence drawn as the first of a triplet: the pixel ~
+  // p(c | pixel), one tree's coordinates drawn uniformly. False when that
+  // tree has none there.
+  bool SampleOne(Rng& rng, Eigen::Vector3d* object_mm,
+                 Eigen::Vector3d* camera_mm) const;
+
  private:
   // Object and camera point of pixel (col, row) under tree `tree`; false
   // when outside the image or missing.
   bool Correspondence(int col, int row, int tree, Eigen::Vector3d* object_mm,
                       Eigen::Vector3d* camera_mm) const;
+  // A pixel ~ p(c | pixel): the inverse of the cumulative distribution.
+  void DrawPixel(Rng& rng, int* col, int* row) const;
 
   const Observation& observation_;
   double radius_diameters_;

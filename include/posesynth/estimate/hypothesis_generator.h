@@ -6,6 +6,7 @@
 #include "posesynth/core/pose.h"
 #include "posesynth/core/rng.h"
 #include "posesynth/energy/energy.h"
+#include "posesynth/estimate/preemptive_ranking.h"
 
 namespace posesynth {
 
@@ -21,6 +22,9 @@ struct HypothesisConfig {
   // diameters of the first (see CorrespondenceSampler).
   double sample_radius_diameters = 0.5;
   double min_separation_px = 2.0;
+  // Before the energy: the hypotheses of most consensus on sampled
+  // correspondences (off by default: the paper scores all of them).
+  PreemptiveRankingConfig preemptive;
 };
 
 struct Hypotheses {
@@ -29,9 +33,11 @@ struct Hypotheses {
 };
 
 // RANSAC hypotheses: CorrespondenceSampler drives HypothesisRansac with
-// RigidTransformEstimator. Throws posesynth::Error on a config that cannot
-// work (num_hypotheses < 1, max_attempts < num_hypotheses, non-positive
-// thresholds) or an observation without model or prediction.
+// RigidTransformEstimator; then, when config.preemptive.keep is set, the
+// ones KeepMostConsistent keeps (their number is config.num_hypotheses
+// drawn, config.preemptive.keep returned). Throws posesynth::Error on a config
+// that cannot work (num_hypotheses < 1, max_attempts < num_hypotheses,
+// non-positive thresholds) or an observation without model or prediction.
 Hypotheses GenerateHypotheses(const Observation& observation,
                               const HypothesisConfig& config, Rng& rng);
 
