@@ -98,6 +98,8 @@ void BM_RasterizeWindow(benchmark::State& state) {
       benchmark::Counter(mesh.num_triangles(), benchmark::Counter::kAvgThreads);
   state.counters["object_px"] =
       benchmark::Counter(pixels, benchmark::Counter::kAvgThreads);
+  state.counters["culls_back_faces"] = benchmark::Counter(
+      rasterizer.culls_back_faces(), benchmark::Counter::kAvgThreads);
 }
 
 BENCHMARK(BM_RasterizeWindow)
