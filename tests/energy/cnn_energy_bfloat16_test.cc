@@ -30,6 +30,8 @@ struct Difference {
   double median_relative = 0.0;  // median_k of the same
   double max_of_range = 0.0;     // max_k |E16_k - E32_k| / (max E32 - min E32)
   bool same_best = false;        // the same pose has the lowest energy
+  // (second lowest E32 - lowest E32) / (max E32 - min E32): how near a tie.
+  double best_gap_of_range = 0.0;
 };
 
 Difference Compare(const std::vector<double>& e32,
@@ -47,6 +49,9 @@ Difference Compare(const std::vector<double>& e32,
   d.median_relative = relative[relative.size() / 2];
   d.same_best = std::min_element(e16.begin(), e16.end()) - e16.begin() ==
                 low - e32.begin();
+  std::vector<double> sorted = e32;
+  std::sort(sorted.begin(), sorted.end());
+  d.best_gap_of_range = (sorted[1] - sorted[0]) / (*high - *low);
   return d;
 }
 
@@ -88,6 +93,8 @@ class CnnEnergyBFloat16Test : public ::testing::Test {
               << ", median " << d.median_relative
               << ", max difference / energy range " << d.max_of_range
               << ", same lowest-energy pose " << (d.same_best ? "yes" : "no")
+              << " (the two lowest " << d.best_gap_of_range
+              << " of the range apart)"
               << "\n";
     RecordProperty(name + "_max_relative_difference",
                    std::to_string(d.max_relative));
@@ -116,13 +123,17 @@ TEST_F(CnnEnergyBFloat16Test, EnergiesStayCloseToFloat32) {
               "demo_trained");
   // Measured on Zen 5 (docs/performance.md): median relative differences
   // of 1.9% (initial) and 0.35% (trained), at most 3% of the energies'
-  // range, the same lowest-energy pose. An energy near 0 makes the largest
-  // relative difference meaningless.
+  // range. An energy near 0 makes the largest relative difference
+  // meaningless. The trained network chooses the same lowest-energy pose
+  // (its two lowest 13% of the range apart, bfloat16 off by 0.4%); the
+  // untrained one's two lowest are 1.2% apart, within bfloat16's 3%, and
+  // which wins changed when the renders moved by 1e-4 mm (WindowRasterizer
+  // for OSMesa): a tie, not a property of the precision.
   for (const Difference& d : {initial, trained}) {
     EXPECT_LT(d.median_relative, 0.05);
     EXPECT_LT(d.max_of_range, 0.06);
-    EXPECT_TRUE(d.same_best);
   }
+  EXPECT_TRUE(trained.same_best);
 }
 
 }  // namespace

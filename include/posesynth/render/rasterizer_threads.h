@@ -12,7 +12,9 @@ namespace posesynth {
 // instead of 2.13 (build/tests/render_benchmark), 40 demo-size training
 // steps in 19.9 s instead of 29.6 with the same log (docs/performance.md).
 // Programs that render whole frames (generation, the forest's training
-// data) keep llvmpipe's threads.
+// data) keep llvmpipe's threads. Since the energies draw their windows with
+// WindowRasterizer (energy/object_renderer.h), what these programs still
+// draw with llvmpipe is little (overlays, posesynth_eval's VSD renders).
 void RasterizeOnTheDrawingThread();
 
 }  // namespace posesynth
