@@ -12,10 +12,10 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 
+#include "peak_memory.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/forest/forest_training_data.h"
 #include "posesynth/synth/dataset_generator.h"
@@ -26,20 +26,6 @@ namespace {
 // Generated on the first run, in the build directory (never in the source
 // tree, whatever the working directory), and reused.
 const std::string kRoot = POSESYNTH_BINARY_DIR "/forest_benchmark_dataset";
-
-// Peak resident memory of the process in MiB (VmHWM of /proc/self/status).
-double PeakResidentMiB() {
-  std::ifstream status("/proc/self/status");
-  std::string key;
-  while (status >> key) {
-    if (key == "VmHWM:") {
-      double kib = 0.0;
-      status >> kib;
-      return kib / 1024.0;
-    }
-  }
-  return 0.0;
-}
 
 const BopDataset& Dataset() {
   static const std::unique_ptr<BopDataset> dataset = [] {

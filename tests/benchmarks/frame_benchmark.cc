@@ -13,11 +13,11 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
 
+#include "peak_memory.h"
 #include "posesynth/bundle/model_bundle.h"
 #include "posesynth/energy/energy_factory.h"
 #include "posesynth/estimate/dataset_estimation.h"
@@ -31,20 +31,6 @@ namespace {
 
 const std::string kRoot = POSESYNTH_BINARY_DIR "/frame_benchmark_dataset";
 const std::string kBundle = POSESYNTH_TEST_DATA_DIR "/../../models/lmo";
-
-// Peak resident memory of the process in MiB (VmHWM of /proc/self/status).
-double PeakResidentMiB() {
-  std::ifstream status("/proc/self/status");
-  std::string key;
-  while (status >> key) {
-    if (key == "VmHWM:") {
-      double kib = 0.0;
-      status >> kib;
-      return kib / 1024.0;
-    }
-  }
-  return 0.0;
-}
 
 // The bundle, its forest and models, and one generated table.
 struct FrameSetup {

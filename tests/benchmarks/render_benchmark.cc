@@ -50,6 +50,16 @@ Pose BenchmarkPose() {
       Eigen::Vector3d(20.0, -15.0, 800.0));
 }
 
+// Renders as items, and the mesh's triangles and the object's pixels.
+void SetRenderCounters(const Mesh& mesh, int object_px,
+                       benchmark::State* state) {
+  state->SetItemsProcessed(state->iterations());
+  state->counters["triangles"] =
+      benchmark::Counter(mesh.num_triangles(), benchmark::Counter::kAvgThreads);
+  state->counters["object_px"] =
+      benchmark::Counter(object_px, benchmark::Counter::kAvgThreads);
+}
+
 void RunRenders(benchmark::State& state, bool window_only) {
   // As the programs render (5x faster at 40k triangles than without).
   ConfigureAllocatorForRendering();
@@ -69,11 +79,7 @@ void RunRenders(benchmark::State& state, bool window_only) {
     RenderOutput out = render();
     benchmark::DoNotOptimize(out.depth_mm.data);
   }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["triangles"] =
-      benchmark::Counter(mesh.num_triangles(), benchmark::Counter::kAvgThreads);
-  state.counters["object_px"] =
-      benchmark::Counter(pixels, benchmark::Counter::kAvgThreads);
+  SetRenderCounters(mesh, pixels, &state);
 }
 
 void BM_RenderWindow100(benchmark::State& state) { RunRenders(state, true); }
@@ -93,11 +99,7 @@ void BM_RasterizeWindow(benchmark::State& state) {
     RenderOutput out = rasterizer.Render(camera, pose, window);
     benchmark::DoNotOptimize(out.depth_mm.data);
   }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["triangles"] =
-      benchmark::Counter(mesh.num_triangles(), benchmark::Counter::kAvgThreads);
-  state.counters["object_px"] =
-      benchmark::Counter(pixels, benchmark::Counter::kAvgThreads);
+  SetRenderCounters(mesh, pixels, &state);
   state.counters["culls_back_faces"] = benchmark::Counter(
       rasterizer.culls_back_faces(), benchmark::Counter::kAvgThreads);
 }

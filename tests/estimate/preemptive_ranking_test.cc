@@ -25,23 +25,32 @@ Pose Shifted(const Pose& truth, double offset_mm) {
               truth.translation_mm() + Eigen::Vector3d(offset_mm, 0, 0));
 }
 
+// An exact synthetic frame of object 6 and its correspondence sampler.
+class PreemptiveRankingTest : public ::testing::Test {
+ protected:
+  static SyntheticFrameOptions Options() {
+    SyntheticFrameOptions options;
+    options.obj_id = 6;
+    return options;
+  }
+
+  const SyntheticFrame frame_ = MakeSyntheticFrame(Options());
+  const Observation observation_ = frame_.observation();
+  const CorrespondenceSampler sampler_{observation_, 0.5, 2.0};
+};
+
 // With exact correspondences, consensus falls with the distance from the
 // truth: of the truth shifted by 400, 0, 100, 8 and 40 mm, the two kept are
 // the truth and the 8 mm shift, in that order.
-TEST(PreemptiveRankingTest, KeepsThePosesOfMostConsensusFirst) {
-  SyntheticFrameOptions options;
-  options.obj_id = 6;
-  const SyntheticFrame frame = MakeSyntheticFrame(options);
-  const Observation observation = frame.observation();
-  const CorrespondenceSampler sampler(observation, 0.5, 2.0);
+TEST_F(PreemptiveRankingTest, KeepsThePosesOfMostConsensusFirst) {
   const std::vector<Pose> poses = {
-      Shifted(frame.truth, 400), frame.truth, Shifted(frame.truth, 100),
-      Shifted(frame.truth, 8), Shifted(frame.truth, 40)};
+      Shifted(frame_.truth, 400), frame_.truth, Shifted(frame_.truth, 100),
+      Shifted(frame_.truth, 8), Shifted(frame_.truth, 40)};
   PreemptiveRankingConfig config;
   config.keep = 2;
   Rng rng(7);
   const std::vector<Pose> kept =
-      KeepMostConsistent(poses, sampler, config, rng);
+      KeepMostConsistent(poses, sampler_, config, rng);
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_TRUE(SamePose(kept[0], poses[1]));
   EXPECT_TRUE(SamePose(kept[1], poses[3]));
@@ -49,19 +58,14 @@ TEST(PreemptiveRankingTest, KeepsThePosesOfMostConsensusFirst) {
 
 // Off (keep 0) or keeping as many as there are: the poses unchanged, and
 // no random number drawn.
-TEST(PreemptiveRankingTest, KeepsEverythingWhenOffOrNotFewer) {
-  SyntheticFrameOptions options;
-  options.obj_id = 6;
-  const SyntheticFrame frame = MakeSyntheticFrame(options);
-  const Observation observation = frame.observation();
-  const CorrespondenceSampler sampler(observation, 0.5, 2.0);
-  const std::vector<Pose> poses = {Shifted(frame.truth, 400), frame.truth};
+TEST_F(PreemptiveRankingTest, KeepsEverythingWhenOffOrNotFewer) {
+  const std::vector<Pose> poses = {Shifted(frame_.truth, 400), frame_.truth};
   for (const int keep : {0, 2, 3}) {
     PreemptiveRankingConfig config;
     config.keep = keep;
     Rng rng(7);
     const std::vector<Pose> kept =
-        KeepMostConsistent(poses, sampler, config, rng);
+        KeepMostConsistent(poses, sampler_, config, rng);
     ASSERT_EQ(kept.size(), 2u) << "keep " << keep;
     EXPECT_TRUE(SamePose(kept[0], poses[0]));
     EXPECT_TRUE(SamePose(kept[1], poses[1]));
@@ -69,10 +73,7 @@ TEST(PreemptiveRankingTest, KeepsEverythingWhenOffOrNotFewer) {
   }
 }
 
-TEST(PreemptiveRankingTest, RejectsBadConfig) {
-  const SyntheticFrame frame = MakeSyntheticFrame(SyntheticFrameOptions());
-  const Observation observation = frame.observation();
-  const CorrespondenceSampler sampler(observation, 0.5, 2.0);
+TEST_F(PreemptiveRankingTest, RejectsBadConfig) {
   Rng rng(1);
   for (const auto& [keep, samples, inlier_mm] :
        {std::tuple<int, int, double>{-1, 100, 20.0},
@@ -83,7 +84,7 @@ TEST(PreemptiveRankingTest, RejectsBadConfig) {
     config.num_samples = samples;
     config.inlier_mm = inlier_mm;
     EXPECT_THROW(
-        KeepMostConsistent({frame.truth, frame.truth}, sampler, config, rng),
+        KeepMostConsistent({frame_.truth, frame_.truth}, sampler_, config, rng),
         Error);
   }
 }
@@ -91,7 +92,7 @@ TEST(PreemptiveRankingTest, RejectsBadConfig) {
 // In GenerateHypotheses: 210 drawn, the 30 of most consensus returned, and
 // these hold more of the poses near the truth than 30 of the 210 would by
 // chance (half the correspondences are outliers).
-TEST(PreemptiveRankingTest, GenerateHypothesesKeepsTheConsistentOnes) {
+TEST(PreemptiveRankingInGenerationTest, KeepsTheConsistentOnes) {
   SyntheticFrameOptions options;
   options.obj_id = 6;
   options.outlier_fraction = 0.5;
