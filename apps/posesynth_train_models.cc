@@ -82,6 +82,11 @@ DEFINE_int32(bundle_residual_frames, 20, "tables the weight is chosen on");
 DEFINE_int32(bundle_validation_tables, 40, "held-out tables of validation");
 DEFINE_int32(bundle_num_hypotheses, 210, "RANSAC hypotheses per object");
 DEFINE_int32(bundle_inlier_num_refined, 25, "hypotheses refined");
+DEFINE_int32(bundle_preemptive_keep, 50,
+             "hypotheses of most consensus the energy scores when the bundle "
+             "estimates (0: all; docs/performance.md)");
+DEFINE_int32(bundle_energy_max_triangles, 5000,
+             "triangles of the energies' meshes when the bundle estimates");
 
 namespace posesynth {
 namespace {
@@ -185,7 +190,9 @@ std::string IdList(const std::vector<int>& ids) {
 
 // The settings of posesynth_estimate in the bundle: the paper's search and
 // Brachmann's energy (configs/paper.flags), the budget's hypothesis counts,
-// the bundle's files (relative to the bundle) and the energy chosen.
+// preemptive scoring and mesh size (a frame in under a second at the same
+// accuracy with Brachmann's energy, docs/performance.md), the bundle's files
+// (relative to the bundle) and the energy chosen.
 std::string BundleFlagfile(const std::string& energy, bool has_cnn) {
   const FlagfileContents paper =
       ReadFlagfile(FLAGS_config_dir + "/paper.flags",
@@ -205,12 +212,15 @@ std::string BundleFlagfile(const std::string& energy, bool has_cnn) {
     for (const std::string& prefix : kPrefixes) {
       keep = keep || name.rfind(prefix, 0) == 0;
     }
-    if (keep && name != "num_hypotheses" && name != "inlier_num_refined") {
+    if (keep && name != "num_hypotheses" && name != "inlier_num_refined" &&
+        name != "energy_max_triangles") {
       text << line << "\n";
     }
   }
   text << "--num_hypotheses=" << FLAGS_bundle_num_hypotheses << "\n"
        << "--inlier_num_refined=" << FLAGS_bundle_inlier_num_refined << "\n"
+       << "--preemptive_keep=" << FLAGS_bundle_preemptive_keep << "\n"
+       << "--energy_max_triangles=" << FLAGS_bundle_energy_max_triangles << "\n"
        << "--forest=forest.bin\n"
        << "--energy=" << energy << "\n";
   if (has_cnn) text << "--cnn_weights=cnn.pscnn\n";

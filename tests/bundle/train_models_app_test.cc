@@ -40,7 +40,7 @@ const std::string kTinySizes =
     " --bundle_cnn_val_tables=4 --bundle_cnn_steps=4"
     " --bundle_cnn_validation_interval=2 --bundle_cnn_val_images=2"
     " --bundle_validation_tables=4 --bundle_num_hypotheses=20"
-    " --bundle_inlier_num_refined=3";
+    " --bundle_inlier_num_refined=3 --bundle_preemptive_keep=10";
 
 // A 80 x 60 x 40 mm box as OBJ; with a material, each face maps the whole
 // texture image.
@@ -126,6 +126,11 @@ TEST_F(TrainModelsAppTest, BuildsABundleAndEstimatesFromIt) {
             std::string::npos)
       << report;
   EXPECT_EQ(bundle.manifest().budget, "fast");
+  // The search it estimates with: the budget's, preemptive scoring as asked.
+  const PoseEstimatorConfig search = bundle.EstimatorConfig();
+  EXPECT_EQ(search.hypotheses.num_hypotheses, 20);
+  EXPECT_EQ(search.hypotheses.preemptive.keep, 10);
+  EXPECT_EQ(search.refinement.inlier_max_triangles, 5000);
   EXPECT_FALSE(bundle.manifest().commit.empty());
   for (const std::string name : {"brachmann", "cnn", "cnn_initial"}) {
     EXPECT_EQ(bundle.manifest().validation_percent.count(name), 1u) << name;
