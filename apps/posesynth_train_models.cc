@@ -190,9 +190,10 @@ std::string IdList(const std::vector<int>& ids) {
 
 // The settings of posesynth_estimate in the bundle: the paper's search and
 // Brachmann's energy (configs/paper.flags), the budget's hypothesis counts,
-// preemptive scoring and mesh size (a frame in under a second at the same
-// accuracy with Brachmann's energy, docs/performance.md), the bundle's files
-// (relative to the bundle) and the energy chosen.
+// preemptive scoring with Brachmann's energy (a frame in under a second at
+// the same accuracy; it costs the CNN 1-2 points, docs/performance.md), the
+// mesh size, the bundle's files (relative to the bundle) and the energy
+// chosen.
 std::string BundleFlagfile(const std::string& energy, bool has_cnn) {
   const FlagfileContents paper =
       ReadFlagfile(FLAGS_config_dir + "/paper.flags",
@@ -219,7 +220,8 @@ std::string BundleFlagfile(const std::string& energy, bool has_cnn) {
   }
   text << "--num_hypotheses=" << FLAGS_bundle_num_hypotheses << "\n"
        << "--inlier_num_refined=" << FLAGS_bundle_inlier_num_refined << "\n"
-       << "--preemptive_keep=" << FLAGS_bundle_preemptive_keep << "\n"
+       << "--preemptive_keep="
+       << (energy == "brachmann" ? FLAGS_bundle_preemptive_keep : 0) << "\n"
        << "--energy_max_triangles=" << FLAGS_bundle_energy_max_triangles << "\n"
        << "--forest=forest.bin\n"
        << "--energy=" << energy << "\n";
@@ -555,6 +557,7 @@ int Main() {
     } else {
       estimate.push_back("--energy=cnn");
       estimate.push_back("--cnn_weights=" + weights);
+      estimate.push_back("--preemptive_keep=0");  // as BundleFlagfile("cnn")
     }
     chain.Run("validate_" + name, estimate);
     chain.Run(

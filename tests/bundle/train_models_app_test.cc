@@ -126,10 +126,12 @@ TEST_F(TrainModelsAppTest, BuildsABundleAndEstimatesFromIt) {
             std::string::npos)
       << report;
   EXPECT_EQ(bundle.manifest().budget, "fast");
-  // The search it estimates with: the budget's, preemptive scoring as asked.
+  // The search it estimates with: the budget's, preemptive scoring as asked
+  // with Brachmann's energy and none with the CNN's.
   const PoseEstimatorConfig search = bundle.EstimatorConfig();
   EXPECT_EQ(search.hypotheses.num_hypotheses, 20);
-  EXPECT_EQ(search.hypotheses.preemptive.keep, 10);
+  EXPECT_EQ(search.hypotheses.preemptive.keep,
+            bundle.EnergyName() == "brachmann" ? 10 : 0);
   EXPECT_EQ(search.refinement.inlier_max_triangles, 5000);
   EXPECT_FALSE(bundle.manifest().commit.empty());
   for (const std::string name : {"brachmann", "cnn", "cnn_initial"}) {
