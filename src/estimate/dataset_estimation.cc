@@ -1,9 +1,8 @@
 #include "posesynth/estimate/dataset_estimation.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
-#include <memory>
-#include <mutex>
 
 #include "posesynth/core/error.h"
 #include "posesynth/core/parallel_for.h"
@@ -33,7 +32,8 @@ std::vector<std::string> DatasetEstimates::Failures() const {
 
 namespace {
 
-// The instance gt_index of `predicted`, estimated on `thread`.
+// Instance g (into the frame's scene_gt list) of `predicted`, estimated on
+// `thread` with `rng`.
 InstanceEstimate EstimateInstance(const PredictedFrame& predicted, int g,
                                   Rng rng, EstimatorThread* thread) {
   const Frame& frame = *predicted.frame;
@@ -58,37 +58,6 @@ InstanceEstimate EstimateInstance(const PredictedFrame& predicted, int g,
   return instance;
 }
 
-// The estimator threads, made once, lent to the workers of one frame at a
-// time.
-class EstimatorPool {
- public:
-  EstimatorPool(int size, const EstimatorThreadFactory& make_thread) {
-    for (int i = 0; i < size; ++i) {
-      threads_.push_back(std::make_unique<EstimatorThread>(make_thread()));
-      if (!threads_.back()->estimator) {
-        throw Error("EstimateDataset: the thread factory made no estimator");
-      }
-      free_.push_back(threads_.back().get());
-    }
-  }
-  EstimatorThread* Borrow() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    EstimatorThread* thread = free_.back();
-    free_.pop_back();
-    return thread;
-  }
-  void Return(EstimatorThread* thread) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    free_.push_back(thread);
-  }
-  EstimatorThread& front() { return *threads_.front(); }
-
- private:
-  std::vector<std::unique_ptr<EstimatorThread>> threads_;
-  std::vector<EstimatorThread*> free_;
-  std::mutex mutex_;
-};
-
 }  // namespace
 
 DatasetEstimates EstimateDataset(const DatasetRunInputs& inputs,
@@ -96,7 +65,14 @@ DatasetEstimates EstimateDataset(const DatasetRunInputs& inputs,
                                  uint64_t seed,
                                  const EstimatorThreadFactory& make_thread) {
   const int num_threads = std::max(1, inputs.num_threads);
-  EstimatorPool pool(num_threads, make_thread);
+  std::vector<EstimatorThread> threads;
+  threads.reserve(num_threads);
+  for (int t = 0; t < num_threads; ++t) {
+    threads.push_back(make_thread());
+    if (!threads.back().estimator) {
+      throw Error("EstimateDataset: the thread factory made no estimator");
+    }
+  }
   DatasetEstimates estimates;
   RunFramesInTurn(inputs, frames, [&](const PredictedFrame& predicted) {
     const auto start = std::chrono::steady_clock::now();
@@ -104,18 +80,17 @@ DatasetEstimates EstimateDataset(const DatasetRunInputs& inputs,
         Rng(seed).Fork(static_cast<uint64_t>(predicted.id->index));
     const std::vector<int>& selected = predicted.gt_indices;
     std::vector<InstanceEstimate> instances(selected.size());
+    // ParallelFor makes one worker on each of its num_threads threads: the
+    // k-th made takes threads[k].
+    std::atomic<size_t> next_thread(0);
     ParallelFor(static_cast<int64_t>(selected.size()), num_threads,
                 [&]() -> ItemWorker {
-                  // Returned to the pool when the worker is destroyed.
-                  std::shared_ptr<EstimatorThread> thread(
-                      pool.Borrow(), [&pool](EstimatorThread* borrowed) {
-                        pool.Return(borrowed);
-                      });
+                  EstimatorThread* thread = &threads.at(next_thread++);
                   return [&, thread](int64_t k) {
                     const int g = selected[static_cast<size_t>(k)];
                     instances[static_cast<size_t>(k)] = EstimateInstance(
                         predicted, g, frame_rng.Fork(static_cast<uint64_t>(g)),
-                        thread.get());
+                        thread);
                   };
                 });
     // BOP's time is per image, wall time: the forest and every estimate.
@@ -126,8 +101,8 @@ DatasetEstimates EstimateDataset(const DatasetRunInputs& inputs,
     for (InstanceEstimate& instance : instances) {
       instance.result.time_s = image_s;
     }
-    if (pool.front().after_frame) {
-      pool.front().after_frame(*predicted.frame, instances);
+    if (threads.front().after_frame) {
+      threads.front().after_frame(*predicted.frame, instances);
     }
     for (InstanceEstimate& instance : instances) {
       estimates.instances.push_back(std::move(instance));
