@@ -134,6 +134,9 @@ TEST_F(CnnEnergyBFloat16Test, EnergiesStayCloseToFloat32) {
     EXPECT_LT(d.max_of_range, 0.06);
   }
   EXPECT_TRUE(trained.same_best);
+  // Not by luck: its two lowest lie further apart than bfloat16 can move
+  // both.
+  EXPECT_GT(trained.best_gap_of_range, 2 * trained.max_of_range);
 }
 
 }  // namespace
