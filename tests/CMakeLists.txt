@@ -78,7 +78,7 @@ foreach(dir ${test_dirs})
 endforeach()
 
 if(TARGET posesynth_estimate_tests AND TARGET app_posesynth_ablate)
-  add_dependencies(posesynth_estimate_tests app_posesynth_ablate
+  add_dependencies(posesynth_estimate_tests app_posesynth_ablate app_posesynth_probe_energy
                    app_posesynth_estimate app_posesynth_tune_energy)
 endif()
 if(TARGET posesynth_estimate_tests AND TARGET example_estimate_one_frame)

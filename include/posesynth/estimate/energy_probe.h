@@ -1,0 +1,117 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "posesynth/core/camera.h"
+#include "posesynth/core/pose.h"
+#include "posesynth/energy/energy.h"
+#include "posesynth/estimate/pose_estimator.h"
+#include "posesynth/eval/pose_errors.h"
+
+namespace posesynth {
+
+// Where an energy misses, measured on one annotated instance (issue 37's
+// "why f misses"): two estimators on the same forest prediction and the same
+// RANSAC hypotheses, the probed energy E_a (say the CNN's) and a reference
+// E_b (Brachmann's), and for each
+//   - its estimate and whether it is correct (ADD/ADD-S < 10% of the
+//     diameter), the truth's energy and the estimate's under both energies;
+//   - the truth's rank among its scored hypotheses and among the candidates
+//     its refinement chose from (how many have a strictly lower energy), and
+//     the rank of its best correct hypothesis;
+//   - both energies along the path from the truth to its estimate
+//     (PathPoses);
+// and both energies around the truth along the six pixel-scaled tangent
+// axes of the Ceres stage (AxisProfilePoses).
+
+// Poses on the path from `from` to `to` at t = i / (n - 1), i = 0..n-1:
+//   R(t) = R_from exp(t log(R_from^T R_to)),  T(t) = (1 - t) T_from + t T_to:
+// the rotation's geodesic about the object's origin and a straight line in
+// translation (camera frame, mm). Throws posesynth::Error for n < 2.
+std::vector<Pose> PathPoses(const Pose& from, const Pose& to, int num_points);
+
+// The six tangent axes of CeresRefinement (rotation about the camera's x, y,
+// z, then translation along them), each scaled so that a unit moves the
+// silhouette by about one pixel (PixelScaleTangentSteps). Axis-major: the
+// pose at axis a and offset k (in px of motion) is
+//   Plus(center, offsets_px[k] s_a e_a)   (ScaledSo3R3Manifold),
+// at index a * offsets_px.size() + k.
+constexpr std::array<const char*, 6> kTangentAxisNames = {"rx", "ry", "rz",
+                                                          "tx", "ty", "tz"};
+std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
+                                   double diameter_mm,
+                                   const std::vector<double>& offsets_px);
+
+// How many of `energies` are strictly below `value`: the rank of an energy
+// `value` among them (0 = lowest).
+int CountBelow(double value, const std::vector<double>& energies);
+
+// The shape of a profile E(offset) sampled at increasing offsets: the offset
+// of its lowest sample, and its strict local minima inside (a sample lower
+// than both neighbours; the ends are not counted).
+struct ProfileShape {
+  double argmin_offset = 0.0;
+  int interior_minima = 0;
+};
+ProfileShape DescribeProfile(const std::vector<double>& offsets,
+                             const std::vector<double>& energies);
+
+// One estimator's part of a probe record.
+struct ProbedSearch {
+  Pose estimate;
+  bool found = false;    // the hypothesis stage made at least one hypothesis
+  bool correct = false;  // ADD/ADD-S < 10% of the diameter
+  double rotation_error_deg = 0.0;
+  double translation_error_mm = 0.0;
+  double estimate_energy_a = 0.0, estimate_energy_b = 0.0;
+  int num_hypotheses = 0;
+  int truth_rank_hypotheses = 0;  // hypotheses with a lower energy
+  int num_candidates = 0;         // the refinement's candidates
+  int truth_rank_candidates = 0;  // candidates with a lower energy
+  // The rank by this search's energy of its lowest correct hypothesis; -1
+  // when none is correct.
+  int best_correct_hypothesis_rank = -1;
+  // E_a and E_b along PathPoses(truth, estimate, path_points), and each
+  // pose's criterion error in fractions of the diameter.
+  std::vector<double> path_energy_a, path_energy_b, path_error_diameters;
+};
+
+struct EnergyProbeRecord {
+  int scene_id = 0, im_id = 0, gt_index = 0, obj_id = 0;
+  double visib_fract = 1.0;
+  double truth_energy_a = 0.0, truth_energy_b = 0.0;
+  ProbedSearch a, b;  // the search by E_a, by E_b
+  // E_a and E_b at AxisProfilePoses(truth, profile_offsets_px).
+  std::vector<double> profile_energy_a, profile_energy_b;
+};
+
+struct EnergyProbeOptions {
+  int path_points = 11;                    // t = 0, 0.1, ..., 1
+  std::vector<double> profile_offsets_px;  // empty: no profiles
+};
+
+// Probes one instance. The two estimators share the hypothesis stage's
+// random stream, Rng(seed).Fork(2 key) (key: AblationInstanceKey), so they
+// refine the same RANSAC hypotheses, scored by their own energies;
+// refinement draws from Rng(seed).Fork(2 key + 1), as posesynth_ablate does.
+// Each estimator's energy must be the energy of its own search (no search
+// energy). estimator_a.energy() is E_a, estimator_b.energy() is E_b.
+EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
+                                PoseEstimator& estimator_b,
+                                const Observation& observation,
+                                const Pose& truth, const PoseErrors& errors,
+                                const EnergyProbeOptions& options,
+                                uint64_t seed, uint64_t key);
+
+// The records as CSV: one row per instance (probe_instances.csv), one per
+// path point (probe_paths.csv: search a or b, t, E_a, E_b, error), one per
+// profile sample (probe_profiles.csv: axis, offset_px, E_a, E_b).
+std::string ProbeInstancesCsv(const std::vector<EnergyProbeRecord>& records);
+std::string ProbePathsCsv(const std::vector<EnergyProbeRecord>& records);
+std::string ProbeProfilesCsv(const std::vector<EnergyProbeRecord>& records,
+                             const std::vector<double>& offsets_px);
+
+}  // namespace posesynth

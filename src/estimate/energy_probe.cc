@@ -1,0 +1,257 @@
+#include "posesynth/estimate/energy_probe.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+#include "posesynth/core/error.h"
+#include "posesynth/core/rng.h"
+#include "posesynth/core/se3.h"
+#include "posesynth/core/so3_r3_manifold.h"
+#include "posesynth/estimate/ceres_refinement.h"
+
+namespace posesynth {
+
+std::vector<Pose> PathPoses(const Pose& from, const Pose& to, int num_points) {
+  if (num_points < 2) {
+    throw Error("PathPoses: need at least 2 points, got " +
+                std::to_string(num_points));
+  }
+  const Eigen::Vector3d omega =
+      SO3Log(from.rotation().transpose() * to.rotation());
+  std::vector<Pose> poses;
+  poses.reserve(num_points);
+  for (int i = 0; i < num_points; ++i) {
+    const double t = static_cast<double>(i) / (num_points - 1);
+    poses.emplace_back(
+        from.rotation() * SO3Exp(t * omega),
+        (1.0 - t) * from.translation_mm() + t * to.translation_mm());
+  }
+  return poses;
+}
+
+std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
+                                   double diameter_mm,
+                                   const std::vector<double>& offsets_px) {
+  const ScaledSo3R3Manifold manifold(
+      PixelScaleTangentSteps(camera, center, diameter_mm));
+  const PoseParameters x = PoseToParameters(center);
+  std::vector<Pose> poses;
+  poses.reserve(kPoseTangentSize * offsets_px.size());
+  for (int axis = 0; axis < kPoseTangentSize; ++axis) {
+    for (const double offset : offsets_px) {
+      Vector6d u = Vector6d::Zero();
+      u[axis] = offset;
+      PoseParameters moved;
+      manifold.Plus(x.data(), u.data(), moved.data());
+      poses.push_back(PoseFromParameters(moved.data()));
+    }
+  }
+  return poses;
+}
+
+int CountBelow(double value, const std::vector<double>& energies) {
+  return static_cast<int>(std::count_if(energies.begin(), energies.end(),
+                                        [&](double e) { return e < value; }));
+}
+
+ProfileShape DescribeProfile(const std::vector<double>& offsets,
+                             const std::vector<double>& energies) {
+  if (offsets.size() != energies.size() || offsets.empty()) {
+    throw Error("DescribeProfile: " + std::to_string(offsets.size()) +
+                " offsets for " + std::to_string(energies.size()) +
+                " energies");
+  }
+  ProfileShape shape;
+  const size_t lowest =
+      std::min_element(energies.begin(), energies.end()) - energies.begin();
+  shape.argmin_offset = offsets[lowest];
+  for (size_t i = 1; i + 1 < energies.size(); ++i) {
+    if (energies[i] < energies[i - 1] && energies[i] < energies[i + 1])
+      ++shape.interior_minima;
+  }
+  return shape;
+}
+
+namespace {
+
+std::vector<double> Energies(const std::vector<ScoredPose>& poses) {
+  std::vector<double> energies;
+  energies.reserve(poses.size());
+  for (const ScoredPose& pose : poses) energies.push_back(pose.energy);
+  return energies;
+}
+
+// One estimator's search, and the truth's place in it by its energy.
+ProbedSearch Search(PoseEstimator& estimator, const Observation& observation,
+                    const Pose& truth, double truth_energy,
+                    const PoseErrors& errors, uint64_t seed, uint64_t key) {
+  if (&estimator.search_energy() != &estimator.energy()) {
+    throw Error("ProbeInstance: an estimator with a separate search energy");
+  }
+  ProbedSearch search;
+  Rng hypothesis_rng = Rng(seed).Fork(2 * key);
+  const std::vector<ScoredPose> hypotheses =
+      estimator.ScoredHypotheses(observation, hypothesis_rng);
+  search.num_hypotheses = static_cast<int>(hypotheses.size());
+  if (hypotheses.empty()) return search;
+  search.found = true;
+  search.truth_rank_hypotheses = CountBelow(truth_energy, Energies(hypotheses));
+  for (size_t i = 0; i < hypotheses.size(); ++i) {
+    if (errors.IsCorrect(hypotheses[i].pose, truth)) {
+      search.best_correct_hypothesis_rank = static_cast<int>(i);
+      break;
+    }
+  }
+  // Refine chooses among the scheme's candidates and the best hypothesis.
+  Rng scheme_rng = Rng(seed).Fork(2 * key + 1);
+  std::vector<ScoredPose> candidates = estimator.scheme().Candidates(
+      observation, estimator.energy(), hypotheses, scheme_rng);
+  candidates.push_back(hypotheses.front());
+  search.num_candidates = static_cast<int>(candidates.size());
+  search.truth_rank_candidates = CountBelow(truth_energy, Energies(candidates));
+  const ScoredPose& chosen =
+      *std::min_element(candidates.begin(), candidates.end(),
+                        [](const ScoredPose& x, const ScoredPose& y) {
+                          return x.energy < y.energy;
+                        });
+  search.estimate = chosen.pose;
+  search.correct = errors.IsCorrect(chosen.pose, truth);
+  search.rotation_error_deg = PoseErrors::RotationErrorDeg(chosen.pose, truth);
+  search.translation_error_mm =
+      PoseErrors::TranslationErrorMm(chosen.pose, truth);
+  return search;
+}
+
+// Both energies at the estimate and along the path to it from the truth.
+void ScorePath(ProbedSearch& search, Energy& energy_a, Energy& energy_b,
+               const Observation& observation, const Pose& truth,
+               const PoseErrors& errors, int path_points) {
+  if (!search.found) return;
+  const std::vector<Pose> path = PathPoses(truth, search.estimate, path_points);
+  search.path_energy_a = energy_a.EvaluateBatch(observation, path);
+  search.path_energy_b = energy_b.EvaluateBatch(observation, path);
+  search.estimate_energy_a = search.path_energy_a.back();
+  search.estimate_energy_b = search.path_energy_b.back();
+  for (const Pose& pose : path) {
+    search.path_error_diameters.push_back(errors.CriterionErrorMm(pose, truth) /
+                                          errors.diameter_mm());
+  }
+}
+
+}  // namespace
+
+EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
+                                PoseEstimator& estimator_b,
+                                const Observation& observation,
+                                const Pose& truth, const PoseErrors& errors,
+                                const EnergyProbeOptions& options,
+                                uint64_t seed, uint64_t key) {
+  Energy& energy_a = estimator_a.energy();
+  Energy& energy_b = estimator_b.energy();
+  EnergyProbeRecord record;
+  record.truth_energy_a = energy_a.Evaluate(observation, truth);
+  record.truth_energy_b = energy_b.Evaluate(observation, truth);
+  record.a = Search(estimator_a, observation, truth, record.truth_energy_a,
+                    errors, seed, key);
+  record.b = Search(estimator_b, observation, truth, record.truth_energy_b,
+                    errors, seed, key);
+  ScorePath(record.a, energy_a, energy_b, observation, truth, errors,
+            options.path_points);
+  ScorePath(record.b, energy_a, energy_b, observation, truth, errors,
+            options.path_points);
+  if (!options.profile_offsets_px.empty()) {
+    const std::vector<Pose> profile = AxisProfilePoses(
+        *observation.camera, truth, observation.model->info.diameter_mm,
+        options.profile_offsets_px);
+    record.profile_energy_a = energy_a.EvaluateBatch(observation, profile);
+    record.profile_energy_b = energy_b.EvaluateBatch(observation, profile);
+  }
+  return record;
+}
+
+namespace {
+
+std::string Number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.6g", value);
+  return text;
+}
+
+void InstanceKey(std::ostringstream& out, const EnergyProbeRecord& r) {
+  out << r.scene_id << ',' << r.im_id << ',' << r.gt_index << ',' << r.obj_id;
+}
+
+}  // namespace
+
+std::string ProbeInstancesCsv(const std::vector<EnergyProbeRecord>& records) {
+  std::ostringstream out;
+  out << "scene_id,im_id,gt_index,obj_id,visib_fract,truth_energy_a,"
+         "truth_energy_b";
+  for (const char* s : {"a", "b"}) {
+    for (const char* column :
+         {"correct", "rotation_error_deg", "translation_error_mm",
+          "estimate_energy_a", "estimate_energy_b", "num_hypotheses",
+          "truth_rank_hypotheses", "num_candidates", "truth_rank_candidates",
+          "best_correct_hypothesis_rank"}) {
+      out << ',' << s << '_' << column;
+    }
+  }
+  out << '\n';
+  for (const EnergyProbeRecord& r : records) {
+    InstanceKey(out, r);
+    out << ',' << Number(r.visib_fract) << ',' << Number(r.truth_energy_a)
+        << ',' << Number(r.truth_energy_b);
+    for (const ProbedSearch* s : {&r.a, &r.b}) {
+      out << ',' << (s->correct ? 1 : 0) << ',' << Number(s->rotation_error_deg)
+          << ',' << Number(s->translation_error_mm) << ','
+          << Number(s->estimate_energy_a) << ',' << Number(s->estimate_energy_b)
+          << ',' << s->num_hypotheses << ',' << s->truth_rank_hypotheses << ','
+          << s->num_candidates << ',' << s->truth_rank_candidates << ','
+          << s->best_correct_hypothesis_rank;
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string ProbePathsCsv(const std::vector<EnergyProbeRecord>& records) {
+  std::ostringstream out;
+  out << "scene_id,im_id,gt_index,obj_id,search,t,energy_a,energy_b,"
+         "error_diameters\n";
+  for (const EnergyProbeRecord& r : records) {
+    for (const char* name : {"a", "b"}) {
+      const ProbedSearch& s = name[0] == 'a' ? r.a : r.b;
+      const size_t n = s.path_energy_a.size();
+      for (size_t i = 0; i < n; ++i) {
+        InstanceKey(out, r);
+        out << ',' << name << ',' << Number(static_cast<double>(i) / (n - 1))
+            << ',' << Number(s.path_energy_a[i]) << ','
+            << Number(s.path_energy_b[i]) << ','
+            << Number(s.path_error_diameters[i]) << '\n';
+      }
+    }
+  }
+  return out.str();
+}
+
+std::string ProbeProfilesCsv(const std::vector<EnergyProbeRecord>& records,
+                             const std::vector<double>& offsets_px) {
+  std::ostringstream out;
+  out << "scene_id,im_id,gt_index,obj_id,axis,offset_px,energy_a,energy_b\n";
+  const size_t n = offsets_px.size();
+  for (const EnergyProbeRecord& r : records) {
+    if (r.profile_energy_a.size() != kPoseTangentSize * n) continue;
+    for (int axis = 0; axis < kPoseTangentSize; ++axis) {
+      for (size_t k = 0; k < n; ++k) {
+        InstanceKey(out, r);
+        out << ',' << kTangentAxisNames[axis] << ',' << Number(offsets_px[k])
+            << ',' << Number(r.profile_energy_a[axis * n + k]) << ','
+            << Number(r.profile_energy_b[axis * n + k]) << '\n';
+      }
+    }
+  }
+  return out.str();
+}
+
+}  // namespace posesynth

@@ -1,0 +1,154 @@
+#include "posesynth/estimate/energy_probe_report.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+#include "posesynth/core/error.h"
+
+namespace posesynth {
+namespace {
+
+TEST(DescribePathTest, TellsASlopeFromABarrier) {
+  const PathShape slope = DescribePath({5, 4, 4, 1});
+  EXPECT_TRUE(slope.descends);
+  EXPECT_FALSE(slope.barrier);
+  const PathShape barrier = DescribePath({1, 3, 2, 0});
+  EXPECT_FALSE(barrier.descends);
+  EXPECT_TRUE(barrier.barrier);
+  // Rising to the end: neither.
+  const PathShape rise = DescribePath({0, 1, 2});
+  EXPECT_FALSE(rise.descends);
+  EXPECT_FALSE(rise.barrier);
+}
+
+// A wrong search whose estimate is `rotation_deg` off, of energy `estimate`
+// against the truth's `truth` along a path of three poses.
+ProbedSearch Wrong(double rotation_deg, double truth, double middle,
+                   double estimate, int correct_rank) {
+  ProbedSearch search;
+  search.found = true;
+  search.rotation_error_deg = rotation_deg;
+  search.truth_rank_candidates = 2;
+  search.best_correct_hypothesis_rank = correct_rank;
+  search.path_energy_a = search.path_energy_b = {truth, middle, estimate};
+  search.estimate_energy_a = search.estimate_energy_b = estimate;
+  return search;
+}
+
+ProbedSearch Right() {
+  ProbedSearch search;
+  search.found = true;
+  search.correct = true;
+  return search;
+}
+
+TEST(SummariseProbeTest, GroupsByOcclusionAndByWhichSearchIsRight) {
+  std::vector<EnergyProbeRecord> records(4);
+  // Unoccluded, only b right; a's miss is the energy's (the estimate is
+  // lower than the truth, down a slope).
+  records[0].visib_fract = 0.95;
+  records[0].truth_energy_a = 3.0;
+  records[0].a = Wrong(150, 3.0, 2.0, 1.0, -1);
+  records[0].b = Right();
+  // Unoccluded, both wrong; a's miss is the search's (the truth is lower,
+  // behind a barrier) with a correct hypothesis available.
+  records[1].visib_fract = 0.9;
+  records[1].truth_energy_a = 0.0;
+  records[1].truth_energy_b = 0.0;
+  records[1].a = Wrong(30, 0.0, 5.0, 1.0, 4);
+  records[1].b = Wrong(10, 0.0, 5.0, 1.0, 0);
+  // Occluded, only a right.
+  records[2].visib_fract = 0.3;
+  records[2].a = Right();
+  records[2].b = Wrong(90, 0.0, 5.0, 1.0, -1);
+  // Occluded, both right.
+  records[3].visib_fract = 0.5;
+  records[3].a = Right();
+  records[3].b = Right();
+
+  const std::vector<ProbeGroupRow> rows = SummariseProbe(records, 0.2);
+  ASSERT_EQ(rows.size(), 7u);
+  EXPECT_EQ(rows[0].group, "all");
+  EXPECT_EQ(rows[0].instances, 4);
+  EXPECT_EQ(rows[0].a.wrong, 2);
+  EXPECT_EQ(rows[0].b.wrong, 2);
+  EXPECT_EQ(rows[0].a.truth_lower, 1);
+  EXPECT_EQ(rows[0].a.correct_hypothesis_available, 1);
+  EXPECT_EQ(rows[0].a.path_descends, 1);
+  EXPECT_EQ(rows[0].a.path_barrier, 1);
+  EXPECT_DOUBLE_EQ(rows[0].a.median_rotation_error_deg, 90.0);
+  EXPECT_DOUBLE_EQ(rows[0].a.median_truth_rank_candidates, 2.0);
+
+  EXPECT_EQ(rows[1].group, "occl < 20%, only a right");
+  EXPECT_EQ(rows[1].instances, 0);
+  EXPECT_EQ(rows[2].group, "occl < 20%, only b right");
+  EXPECT_EQ(rows[2].instances, 1);
+  EXPECT_EQ(rows[2].a.wrong, 1);
+  EXPECT_EQ(rows[2].a.truth_lower, 0);
+  EXPECT_EQ(rows[3].group, "occl < 20%, both wrong");
+  EXPECT_EQ(rows[3].instances, 1);
+  EXPECT_EQ(rows[3].b.correct_hypothesis_available, 1);
+  EXPECT_EQ(rows[4].group, "occl >= 20%, only a right");
+  EXPECT_EQ(rows[4].instances, 1);
+  EXPECT_EQ(rows[4].b.wrong, 1);
+  EXPECT_EQ(rows[5].instances, 0);
+  EXPECT_EQ(rows[6].instances, 0);
+
+  const std::string table = ProbeGroupTable(rows, "cnn", "brachmann");
+  EXPECT_NE(table.find("a = cnn, b = brachmann"), std::string::npos);
+  EXPECT_NE(table.find("occl >= 20%, both wrong"), std::string::npos);
+}
+
+TEST(ProbeProfileTableTest, MedianOffsetOfTheLowestSample) {
+  const std::vector<double> offsets = {-1, 0, 1};
+  EnergyProbeRecord centred, shifted;
+  for (int axis = 0; axis < 6; ++axis) {
+    for (const double e : {1.0, 0.0, 1.0}) {
+      centred.profile_energy_a.push_back(e);
+      centred.profile_energy_b.push_back(e);
+    }
+    for (const double e : {2.0, 1.0, 0.0}) {
+      shifted.profile_energy_a.push_back(e);
+      shifted.profile_energy_b.push_back(-e);
+    }
+  }
+  const std::string table =
+      ProbeProfileTable({centred, shifted, centred}, offsets, "f", "E_B");
+  EXPECT_NE(table.find("3 instances"), std::string::npos) << table;
+  // f: lowest at 0, 1, 0 -> median 0, 2 of 3 at the truth, 1/3 minima.
+  EXPECT_NE(table.find("f                |  0.0  0.67   0.67"),
+            std::string::npos)
+      << table;
+  // E_B: lowest at 0, -1, 0.
+  EXPECT_NE(table.find("E_B              |  0.0  0.67   0.67"),
+            std::string::npos)
+      << table;
+}
+
+TEST(DrawProbeTest, DrawsCurvesOnWhite) {
+  const std::vector<double> offsets = {-1, 0, 1};
+  EnergyProbeRecord record;
+  record.profile_energy_a.assign(18, 0.0);
+  record.profile_energy_b.assign(18, 0.0);
+  for (int axis = 0; axis < 6; ++axis) {
+    record.profile_energy_a[axis * 3] = record.profile_energy_a[axis * 3 + 2] =
+        1.0;
+  }
+  record.a = Wrong(100, 0.0, 2.0, 1.0, -1);
+  record.b = Right();
+  const cv::Mat profiles = DrawProbeProfiles({record}, offsets, "f", "E_B");
+  const cv::Mat paths = DrawProbePaths({record}, "f", "E_B");
+  for (const cv::Mat& image : {profiles, paths}) {
+    ASSERT_EQ(image.type(), CV_8UC3);
+    cv::Mat gray;
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+    EXPECT_GT(image.total() - cv::countNonZero(gray == 255), 1000u);
+  }
+  EXPECT_THROW(DrawProbeProfiles({record}, {0}, "f", "E_B"), Error);
+}
+
+}  // namespace
+}  // namespace posesynth
