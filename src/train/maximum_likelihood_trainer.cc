@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "posesynth/core/error.h"
+#include "posesynth/eval/pose_errors.h"
 
 namespace posesynth {
 namespace {
@@ -133,6 +134,31 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
   }
 }
 
+namespace {
+
+double Median(std::vector<double> values) {
+  const size_t middle = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + middle, values.end());
+  return values[middle];
+}
+
+// Where the chain ran against the truth (TrainingLogRow's chain_* fields).
+void LogChainDistances(const Pose& truth, const Pose& start,
+                       const std::vector<Pose>& samples, TrainingLogRow& row) {
+  row.chain_start_rotation_deg = PoseErrors::RotationErrorDeg(start, truth);
+  row.chain_start_translation_mm = PoseErrors::TranslationErrorMm(start, truth);
+  if (samples.empty()) return;
+  std::vector<double> rotations, translations;
+  for (const Pose& sample : samples) {
+    rotations.push_back(PoseErrors::RotationErrorDeg(sample, truth));
+    translations.push_back(PoseErrors::TranslationErrorMm(sample, truth));
+  }
+  row.chain_rotation_deg = Median(rotations);
+  row.chain_translation_mm = Median(translations);
+}
+
+}  // namespace
+
 TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   const TrainingExample& training = examples_.at(example);
   const ChainStart start = initializer_(example, rng);
@@ -198,6 +224,7 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   row.min_sample_energy =
       *std::min_element(chain.energies.begin(), chain.energies.end());
   row.acceptance_rate = chain.kept_acceptance_rate();
+  LogChainDistances(training.ground_truth, start.pose, chain.samples, row);
   return row;
 }
 

@@ -13,7 +13,10 @@ namespace {
 
 constexpr char kMagic[8] = {'P', 'S', 'T', 'R', 'A', 'I', 'N', 'C'};
 constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
-constexpr uint32_t kVersion = 3;
+// Version 2 added the minimum sample energy, validation instances and the
+// per-layer diagnostics, 3 the search's truth share, 4 the chain's distances
+// from the truth.
+constexpr uint32_t kVersion = 4;
 constexpr uint32_t kMaxLayerValues = 64;
 constexpr uint32_t kMaxRows = 1u << 24;
 constexpr uint32_t kMaxRngStateBytes = 1u << 16;
@@ -68,6 +71,11 @@ void WriteCheckpoint(const std::string& path, const TrainingState& state) {
     }
     Put(out, static_cast<int32_t>(row.validation_instances));
     Put(out, row.search_truth_share);
+    for (double v :
+         {row.chain_start_rotation_deg, row.chain_start_translation_mm,
+          row.chain_rotation_deg, row.chain_translation_mm}) {
+      Put(out, v);
+    }
     PutValues(out, row.saturated_share);
     PutValues(out, row.gradient_norm);
     PutValues(out, row.step_norm);
@@ -130,6 +138,13 @@ TrainingState ReadCheckpoint(const std::string& path) {
     }
     row.validation_instances = Get<int32_t>(in, path, "log");
     if (version >= 3) row.search_truth_share = Get<double>(in, path, "log");
+    if (version >= 4) {
+      for (double* v :
+           {&row.chain_start_rotation_deg, &row.chain_start_translation_mm,
+            &row.chain_rotation_deg, &row.chain_translation_mm}) {
+        *v = Get<double>(in, path, "log");
+      }
+    }
     row.saturated_share = GetValues(in, path);
     row.gradient_norm = GetValues(in, path);
     row.step_norm = GetValues(in, path);

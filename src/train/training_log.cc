@@ -101,7 +101,9 @@ void WriteTrainingLogCsv(const std::string& path,
   }
   for (const std::string& layer : layers) out << ",gradient_norm_" << layer;
   for (const std::string& layer : layers) out << ",step_norm_" << layer;
-  out << ",search_truth_share,seconds\n";
+  out << ",search_truth_share,chain_start_rotation_deg,"
+         "chain_start_translation_mm,chain_rotation_deg,chain_translation_mm,"
+         "seconds\n";
   for (const TrainingLogRow& row : log) {
     out << row.step << ',' << row.energy_ground_truth << ','
         << row.mean_sample_energy << ',' << row.min_sample_energy << ','
@@ -116,6 +118,12 @@ void WriteTrainingLogCsv(const std::string& path,
     PutLayerValues(out, row.step_norm, EnergyNetwork::kNumLayers);
     out << ',';
     if (row.search_truth_share >= 0.0) out << row.search_truth_share;
+    for (double v :
+         {row.chain_start_rotation_deg, row.chain_start_translation_mm,
+          row.chain_rotation_deg, row.chain_translation_mm}) {
+      out << ',';
+      if (v >= 0.0) out << v;
+    }
     out << ',' << row.seconds << '\n';
   }
   WriteFileAtomically(path, out.str());

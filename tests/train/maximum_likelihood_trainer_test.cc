@@ -354,6 +354,35 @@ TEST_F(MaximumLikelihoodTrainerTest, SearchNegativesPushFarCandidatesUp) {
       Error);
 }
 
+TEST_F(MaximumLikelihoodTrainerTest, LogsWhereEachChainRanAgainstTheTruth) {
+  // Chains started 30 degrees and 20 mm from the truth: the log says so,
+  // and the median of their samples is a distance from the truth too.
+  const std::vector<TrainingExample> examples = ToyExamples(2, 17);
+  auto start_of = [&](int i) {
+    const Pose& truth = examples[i].ground_truth;
+    return Pose(
+        SO3Exp(Eigen::Vector3d(0, 0, 30.0 * M_PI / 180.0)) * truth.rotation(),
+        truth.translation_mm() + Eigen::Vector3d(0, 20, 0));
+  };
+  Rng init(4);
+  EnergyNetwork network(TinyArchitecture(), init);
+  MaximumLikelihoodTrainer trainer(
+      ToyConfig("", 3), network, examples,
+      [&](int i, Rng&) {
+        return MaximumLikelihoodTrainer::ChainStart{start_of(i), {}, {}};
+      },
+      [] { return Validation{}; });
+  const TrainingState state = trainer.Run(9);
+  ASSERT_EQ(state.log.size(), 3u);
+  for (const TrainingLogRow& row : state.log) {
+    EXPECT_NEAR(row.chain_start_rotation_deg, 30.0, 1e-6);
+    EXPECT_NEAR(row.chain_start_translation_mm, 20.0, 1e-6);
+    EXPECT_GT(row.chain_rotation_deg, 0.0);
+    EXPECT_LT(row.chain_rotation_deg, 90.0);
+    EXPECT_LT(row.chain_translation_mm, 80.0);
+  }
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, SearchPositivesJoinTheTruth) {
   // The first step's logged share is that of the positives among P u S, on
   // the same network and chain: a correct candidate beside H_gt adds to it

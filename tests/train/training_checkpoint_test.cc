@@ -45,6 +45,10 @@ TrainingState ExampleState() {
     row.validation_instances = step == 1 ? 64 : 0;
     row.seconds = 4.0 + 5.0 * step;
     row.search_truth_share = step == 1 ? 0.625 : -1.0;
+    row.chain_start_rotation_deg = 12.5 * step;
+    row.chain_start_translation_mm = 30.0 + step;
+    row.chain_rotation_deg = 1.5;
+    row.chain_translation_mm = step == 1 ? 4.0 : -1.0;
     row.saturated_share = {0.5, 0.25, 0, 0, 0, 0.125};
     row.gradient_norm = {1, 2, 3, 4, 5, 6, 7.5};
     row.step_norm = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
@@ -98,6 +102,11 @@ TEST(TrainingCheckpointTest, RoundTripKeepsEveryField) {
   EXPECT_EQ(read.log[1].validation_instances, 64);
   EXPECT_EQ(read.log[0].search_truth_share, -1.0);
   EXPECT_EQ(read.log[1].search_truth_share, 0.625);
+  EXPECT_EQ(read.log[1].chain_start_rotation_deg, 12.5);
+  EXPECT_EQ(read.log[1].chain_start_translation_mm, 31.0);
+  EXPECT_EQ(read.log[1].chain_rotation_deg, 1.5);
+  EXPECT_EQ(read.log[1].chain_translation_mm, 4.0);
+  EXPECT_EQ(read.log[0].chain_translation_mm, -1.0);
   EXPECT_EQ(read.log[1].saturated_share, state.log[1].saturated_share);
   EXPECT_EQ(read.log[1].gradient_norm, state.log[1].gradient_norm);
   EXPECT_EQ(read.log[1].step_norm, state.log[1].step_norm);
@@ -168,6 +177,47 @@ TEST(TrainingCheckpointTest, ReadsVersionTwoRowsWithoutSearchShare) {
   EXPECT_EQ(read.log[1].search_truth_share, -1.0);
   EXPECT_EQ(read.log[1].step_norm, state.log[1].step_norm);
   EXPECT_EQ(read.parameters, state.parameters);
+  std::remove(path.c_str());
+}
+
+TEST(TrainingCheckpointTest, ReadsVersionThreeRowsWithoutChainDistances) {
+  // A version-3 checkpoint: the rows of version 4 without the chain's
+  // distances from the truth, which read as -1 (not logged).
+  const TrainingState state = ExampleState();
+  const std::string path = TempPath("v3.ckpt");
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    PutHeaderOfExampleState(out, 3);
+    for (const TrainingLogRow& row : state.log) {
+      Put(out, int32_t{row.step});
+      for (double v :
+           {row.energy_ground_truth, row.mean_sample_energy,
+            row.min_sample_energy, row.acceptance_rate, row.learning_rate,
+            row.validation_accuracy, row.seconds}) {
+        Put(out, v);
+      }
+      Put(out, int32_t{row.validation_instances});
+      Put(out, row.search_truth_share);
+      for (const std::vector<double>* values :
+           {&row.saturated_share, &row.gradient_norm, &row.step_norm}) {
+        Put(out, static_cast<uint32_t>(values->size()));
+        for (double v : *values) Put(out, v);
+      }
+    }
+    WriteWeights(out, {state.header, state.parameters});
+    WriteWeights(out, {state.header, state.best_parameters});
+    out.write("PSEND", 5);
+  }
+  const TrainingState read = ReadCheckpoint(path);
+  ASSERT_EQ(read.log.size(), 2u);
+  EXPECT_EQ(read.log[1].search_truth_share, 0.625);
+  for (const TrainingLogRow& row : read.log) {
+    EXPECT_EQ(row.chain_start_rotation_deg, -1.0);
+    EXPECT_EQ(row.chain_start_translation_mm, -1.0);
+    EXPECT_EQ(row.chain_rotation_deg, -1.0);
+    EXPECT_EQ(row.chain_translation_mm, -1.0);
+  }
+  EXPECT_EQ(read.log[1].step_norm, state.log[1].step_norm);
   std::remove(path.c_str());
 }
 

@@ -32,6 +32,10 @@ TEST(TrainingLogTest, CsvHasOneRowPerStepAndEmptyUnvalidatedCells) {
       ::testing::TempDir() + "/log_" + std::to_string(getpid()) + ".csv";
   TrainingLogRow with_negatives = Row(1, 1.0, 40.0);
   with_negatives.search_truth_share = 0.75;
+  with_negatives.chain_start_rotation_deg = 120;
+  with_negatives.chain_start_translation_mm = 35;
+  with_negatives.chain_rotation_deg = 4.5;
+  with_negatives.chain_translation_mm = 12;
   WriteTrainingLogCsv(path, {Row(0, 1.5, -1.0), with_negatives});
   std::ifstream in(path);
   std::stringstream text;
@@ -44,11 +48,13 @@ TEST(TrainingLogTest, CsvHasOneRowPerStepAndEmptyUnvalidatedCells) {
             "gradient_norm_C2,gradient_norm_C3,gradient_norm_C4,"
             "gradient_norm_F1,gradient_norm_F2,gradient_norm_F3,step_norm_C1,"
             "step_norm_C2,step_norm_C3,step_norm_C4,step_norm_F1,step_norm_F2,"
-            "step_norm_F3,search_truth_share,seconds\n"
+            "step_norm_F3,search_truth_share,chain_start_rotation_deg,"
+            "chain_start_translation_mm,chain_rotation_deg,"
+            "chain_translation_mm,seconds\n"
             "0,1.5,2.5,2,0.25,0.1,,,0.5,0,0,0,0,0.125,1,2,3,4,5,6,7,0.5,0,0,0,"
-            "0,0,0.25,,3\n"
+            "0,0,0.25,,,,,,3\n"
             "1,1,2.5,2,0.25,0.1,40,50,0.5,0,0,0,0,0.125,1,2,3,4,5,6,7,0.5,0,0,"
-            "0,0,0,0.25,0.75,3\n");
+            "0,0,0,0.25,0.75,120,35,4.5,12,3\n");
 }
 
 TEST(TrainingLogTest, PlotIsAReadablePng) {

@@ -25,6 +25,14 @@ struct TrainingLogRow {
   // candidates, or with search positives theirs and the truth's
   // (MakeSearchLikelihoodBatch); -1: no such candidates.
   double search_truth_share = -1.0;
+  // Where the step's chain ran, against H_gt (the angle of R R_gt^-1 in
+  // degrees, |t - t_gt| in mm): its start (the inference result with the
+  // weights before the step) and the median over its kept samples. -1: not
+  // logged (checkpoints before version 4).
+  double chain_start_rotation_deg = -1.0;
+  double chain_start_translation_mm = -1.0;
+  double chain_rotation_deg = -1.0;
+  double chain_translation_mm = -1.0;
   // Share of tanh outputs with |tanh| > 0.99 over the step's gradient batch
   // (H_gt and the samples), per hidden layer C1..C4, F1, F2.
   std::vector<double> saturated_share;
