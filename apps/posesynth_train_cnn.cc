@@ -93,6 +93,9 @@ DEFINE_string(cnn_step_rule, "sgd",
 DEFINE_double(cnn_depth_clip_diameters, 0.0,
               "0: depth channels in mm (Sec. 3.3); > 0: in object diameters, "
               "clipped to +-this (posesynth's)");
+DEFINE_int32(cnn_input_supersampling, 1,
+             "1: each input pixel samples one image pixel (Sec. 3.3); k > 1: "
+             "the mean of k x k samples (posesynth's, a smoother energy)");
 DEFINE_double(cnn_gamma0, posesynth::flag_defaults::kTrainer.schedule.gamma0,
               "gamma_0 of the rate schedule (Sec. 4.2)");
 DEFINE_double(cnn_lambda, posesynth::flag_defaults::kTrainer.schedule.lambda,
@@ -195,6 +198,14 @@ int Run() {
   network->SetHeader(gflags::CommandlineFlagsIntoString(), FLAGS_cnn_seed);
   CnnInputEncoding encoding;
   encoding.depth_clip_diameters = FLAGS_cnn_depth_clip_diameters;
+  encoding.supersampling = FLAGS_cnn_input_supersampling;
+  try {
+    encoding.Validate();
+  } catch (const Error& error) {
+    throw Error(std::string("--cnn_depth_clip_diameters or "
+                            "--cnn_input_supersampling: ") +
+                error.what());
+  }
   network->SetInputEncoding(encoding);
   network->SetBrachmannWeight(FLAGS_cnn_brachmann_weight);
   LOG(INFO) << "network: " << architecture.ToString() << ", "

@@ -17,10 +17,11 @@ namespace {
 
 constexpr char kMagic[8] = {'P', 'S', 'C', 'N', 'N', 'W', 'T', 'S'};
 constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
-constexpr uint32_t kVersion = 4;
+constexpr uint32_t kVersion = 5;
 constexpr uint32_t kFirstVersionWithEncoding = 2;
 constexpr uint32_t kFirstVersionWithBrachmannWeight = 3;
 constexpr uint32_t kFirstVersionWithGlobalPool = 4;
+constexpr uint32_t kFirstVersionWithSupersampling = 5;
 constexpr uint32_t kMaxConfigBytes = 1u << 20;
 
 template <typename T>
@@ -52,12 +53,23 @@ void CnnInputEncoding::Validate() const {
                 std::to_string(depth_clip_diameters) +
                 " must be 0 (millimetres) or a positive clip");
   }
+  if (supersampling < 1 || supersampling > kMaxSupersampling) {
+    throw Error("CnnInputEncoding: supersampling " +
+                std::to_string(supersampling) + " must be in 1.." +
+                std::to_string(kMaxSupersampling));
+  }
 }
 
 std::string CnnInputEncoding::ToString() const {
-  if (depth_in_millimetres()) return "depth channels in mm (the paper)";
+  const std::string sampling =
+      supersampling == 1
+          ? ""
+          : ", each input pixel the mean of " + std::to_string(supersampling) +
+                "x" + std::to_string(supersampling) + " samples";
+  if (depth_in_millimetres())
+    return "depth channels in mm (the paper)" + sampling;
   return "depth channels in diameters, clipped to +-" +
-         std::to_string(depth_clip_diameters);
+         std::to_string(depth_clip_diameters) + sampling;
 }
 
 void WriteWeights(std::ostream& out, const WeightsBlock& block) {
@@ -79,6 +91,7 @@ void WriteWeights(std::ostream& out, const WeightsBlock& block) {
   Put(out, block.header.input_encoding.depth_clip_diameters);
   Put(out, block.header.brachmann_weight);
   Put(out, static_cast<uint32_t>(a.global_pool));
+  Put(out, static_cast<uint32_t>(block.header.input_encoding.supersampling));
   Put(out, block.header.seed);
   Put(out, static_cast<uint32_t>(block.header.training_config.size()));
   out.write(block.header.training_config.data(),
@@ -135,6 +148,15 @@ WeightsBlock ReadWeights(std::istream& in, const std::string& name) {
                   " is neither 0 (max) nor 1 (mean)");
     }
     a.global_pool = static_cast<GlobalPool>(pool);
+  }
+  if (version >= kFirstVersionWithSupersampling) {
+    const uint32_t k = Get<uint32_t>(in, name, "supersampling");
+    if (k < 1 || k > CnnInputEncoding::kMaxSupersampling) {
+      throw Error(name + ": supersampling " + std::to_string(k) +
+                  " is not in 1.." +
+                  std::to_string(CnnInputEncoding::kMaxSupersampling));
+    }
+    block.header.input_encoding.supersampling = static_cast<int>(k);
   }
   block.header.seed = Get<uint64_t>(in, name, "seed");
   const uint32_t config_bytes = Get<uint32_t>(in, name, "config length");

@@ -62,7 +62,8 @@ CnnEnergy::CnnEnergy(std::vector<std::shared_ptr<EnergyNetwork>> networks,
     : networks_(Checked(std::move(networks))),
       config_(config),
       size_px_(networks_.front()->architecture().input_size_px),
-      renderer_(size_px_, config.max_triangles) {}
+      supersampling_(networks_.front()->header().input_encoding.supersampling),
+      renderer_(size_px_ * supersampling_, config.max_triangles) {}
 
 bool CnnEnergy::SameInput(
     const std::vector<std::shared_ptr<EnergyNetwork>>& networks) {
@@ -79,11 +80,13 @@ bool CnnEnergy::SameInput(
 
 RenderWindow CnnEnergy::Window(const Observation& observation,
                                const Pose& pose) const {
-  RenderWindow window = ObjectWindow(
-      *observation.camera, pose, observation.model->info.diameter_mm, size_px_);
+  const int samples_px = size_px_ * supersampling_;
+  RenderWindow window =
+      ObjectWindow(*observation.camera, pose,
+                   observation.model->info.diameter_mm, samples_px);
   if (window.output_width > 0) {
-    window.output_width = size_px_;
-    window.output_height = size_px_;
+    window.output_width = samples_px;
+    window.output_height = samples_px;
   }
   return window;
 }
@@ -91,7 +94,9 @@ RenderWindow CnnEnergy::Window(const Observation& observation,
 void CnnEnergy::FillInput(const Observation& observation, const Pose& pose,
                           float* image) {
   const int s = size_px_;
+  const int k = supersampling_;
   const size_t plane = static_cast<size_t>(s) * s;
+  std::fill(image, image + kNumChannels * plane, 0.0f);
   float* observed_depth = image;
   float* rendered_depth = image + plane;
   float* rendered_mask = image + 2 * plane;
@@ -119,9 +124,12 @@ void CnnEnergy::FillInput(const Observation& observation, const Pose& pose,
     render = renderer_.Render(camera, *observation.model, pose, window);
     ++cost_.renders;
   }
-  for (int row = 0; row < s; ++row) {
-    for (int col = 0; col < s; ++col) {
-      const size_t i = static_cast<size_t>(row) * s + col;
+  // Sample (row, col) of the k s x k s grid adds 1/k^2 of its channels to
+  // input pixel (row / k, col / k); with k = 1 each is the pixel itself.
+  const float share = 1.0f / static_cast<float>(k * k);
+  for (int row = 0; row < k * s; ++row) {
+    for (int col = 0; col < k * s; ++col) {
+      const size_t i = static_cast<size_t>(row / k) * s + col / k;
       bool rendered = false;
       float z_h = 0.0f;
       cv::Vec3f y_h;
@@ -138,25 +146,25 @@ void CnnEnergy::FillInput(const Observation& observation, const Pose& pose,
                  q.y < camera.height();
       }
       const float d = inside ? depth.at<float>(q) : 0.0f;
-      observed_depth[i] = HasDepth(d) ? depth_channel(d - t_z) : 0.0f;
-      depth_mask[i] = HasDepth(d) ? 1.0f : -1.0f;
-      rendered_depth[i] = rendered ? depth_channel(z_h - t_z) : 0.0f;
-      rendered_mask[i] = rendered ? 1.0f : -1.0f;
-      probability[i] =
-          inside ? 2.0f * prediction.probability.at<float>(q) - 1.0f : -1.0f;
-      if (!rendered) {
-        coordinates[i] = 0.0f;
-        continue;
-      }
+      observed_depth[i] +=
+          share * (HasDepth(d) ? depth_channel(d - t_z) : 0.0f);
+      depth_mask[i] += share * (HasDepth(d) ? 1.0f : -1.0f);
+      rendered_depth[i] += share * (rendered ? depth_channel(z_h - t_z) : 0.0f);
+      rendered_mask[i] += share * (rendered ? 1.0f : -1.0f);
+      probability[i] +=
+          share *
+          (inside ? 2.0f * prediction.probability.at<float>(q) - 1.0f : -1.0f);
+      if (!rendered) continue;  // no coordinate channel: 0
       // The distance to the combined prediction; 1 (a diameter) where no
       // tree holds a coordinate.
-      coordinates[i] = 1.0f;
+      float distance = 1.0f;
       if (inside) {
         const cv::Vec3f y = prediction.CombinedCoordinateMm(q.x, q.y);
         if (std::isfinite(y[0])) {
-          coordinates[i] = static_cast<float>(cv::norm(y - y_h) / diameter_mm);
+          distance = static_cast<float>(cv::norm(y - y_h) / diameter_mm);
         }
       }
+      coordinates[i] += share * distance;
     }
   }
 }

@@ -471,15 +471,16 @@ void ExpectLoadFailsNamingFile(const std::string& path,
 }
 
 // Saves `network`, then rewrites the file as format `version` by removing
-// the header bytes [first_removed, 64) that later versions added (the
+// the header bytes [first_removed, 68) that later versions added (the
 // encoding's double at 44, the Brachmann weight's at 52, the global pool's
-// uint32 at 60; the eight architecture fields end at 12 + 32), and loads it.
+// uint32 at 60, the supersampling's uint32 at 64; the eight architecture
+// fields end at 12 + 32), and loads it.
 EnergyNetwork LoadAsOlderVersion(const EnergyNetwork& network,
                                  const std::string& path, char version,
                                  int first_removed) {
   network.Save(path);
   std::vector<char> bytes = ReadBytes(path);
-  bytes.erase(bytes.begin() + first_removed, bytes.begin() + 64);
+  bytes.erase(bytes.begin() + first_removed, bytes.begin() + 68);
   bytes[8] = version;
   WriteBytes(path, bytes);
   EnergyNetwork loaded = EnergyNetwork::Load(path);
@@ -528,6 +529,28 @@ TEST_F(EnergyNetworkTest, VersionThreeFilesLoadWithThePapersMaxPool) {
   EXPECT_EQ(loaded.architecture().global_pool, GlobalPool::kMax);
   EXPECT_EQ(loaded.header().brachmann_weight, 30.0);
   EXPECT_EQ(loaded.Parameters(), network.Parameters());
+}
+
+TEST_F(EnergyNetworkTest, SupersamplingRoundTripsAndVersionFourHasNone) {
+  Rng rng(26);
+  EnergyNetwork network(TinyArchitecture(), rng);
+  CnnInputEncoding encoding;
+  encoding.depth_clip_diameters = 1.0;
+  encoding.supersampling = 3;
+  network.SetInputEncoding(encoding);
+  const std::string path = TempPath("v5.pscnn");
+  network.Save(path);
+  EXPECT_EQ(EnergyNetwork::Load(path).header().input_encoding, encoding);
+  std::remove(path.c_str());
+  const EnergyNetwork loaded =
+      LoadAsOlderVersion(network, TempPath("v4.pscnn"), 4, 64);
+  EXPECT_EQ(loaded.header().input_encoding.supersampling, 1);
+  EXPECT_EQ(loaded.header().input_encoding.depth_clip_diameters, 1.0);
+  EXPECT_EQ(loaded.Parameters(), network.Parameters());
+  encoding.supersampling = 0;
+  EXPECT_THROW(network.SetInputEncoding(encoding), Error);
+  encoding.supersampling = CnnInputEncoding::kMaxSupersampling + 1;
+  EXPECT_THROW(network.SetInputEncoding(encoding), Error);
 }
 
 TEST_F(EnergyNetworkTest, BadWeightFilesAreRefused) {

@@ -9,6 +9,7 @@
 
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
+#include "posesynth/core/se3.h"
 #include "posesynth/energy/mean_energy.h"
 #include "posesynth/energy/window.h"
 
@@ -263,6 +264,47 @@ TEST_F(CnnEnergyTest, SeveralNetworksAreTheMeanOfTheirEnergiesOverOneInput) {
   // alpha is read at each evaluation: a weight set later counts.
   second->SetBrachmannWeight(1.5);
   EXPECT_DOUBLE_EQ(ensemble.BrachmannTerm(observation_, poses)[1], 2.0 * e_b);
+}
+
+TEST_F(CnnEnergyTest, SupersampledInputIsTheBoxMeanOfTheFinerGrid) {
+  // A network of 20 px with supersampling 2 sees each input pixel as the
+  // mean of the 2 x 2 pixels that a network of 40 px sees in the same window.
+  CnnArchitecture coarse = TinyArchitecture();
+  coarse.input_size_px = kInputPx / 2;
+  Rng rng(5);
+  auto supersampled = std::make_shared<EnergyNetwork>(coarse, rng);
+  CnnInputEncoding encoding;
+  encoding.depth_clip_diameters = 1.0;
+  encoding.supersampling = 2;
+  supersampled->SetInputEncoding(encoding);
+  auto fine = std::make_shared<EnergyNetwork>(TinyArchitecture(), rng);
+  encoding.supersampling = 1;
+  fine->SetInputEncoding(encoding);
+  CnnEnergy coarse_energy(supersampled, CnnEnergyConfig());
+  CnnEnergy fine_energy(fine, CnnEnergyConfig());
+  const Pose pose(SO3Exp(Eigen::Vector3d(0.2, -0.3, 0.1)),
+                  Eigen::Vector3d(3, -2, 600));
+  const CnnInput a = coarse_energy.MakeInput(observation_, {pose});
+  const CnnInput b = fine_energy.MakeInput(observation_, {pose});
+  ASSERT_EQ(a.size_px, kInputPx / 2);
+  int fractional = 0;
+  for (int c = 0; c < 6; ++c) {
+    for (int row = 0; row < kInputPx / 2; ++row) {
+      for (int col = 0; col < kInputPx / 2; ++col) {
+        const float mean = 0.25f * (b.at(0, c, 2 * row, 2 * col) +
+                                    b.at(0, c, 2 * row, 2 * col + 1) +
+                                    b.at(0, c, 2 * row + 1, 2 * col) +
+                                    b.at(0, c, 2 * row + 1, 2 * col + 1));
+        EXPECT_NEAR(a.at(0, c, row, col), mean, 1e-5)
+            << "channel " << c << " at " << row << ", " << col;
+        // The silhouette's edge pixels: the rendered mask between -1 and 1.
+        const float mask = a.at(0, c, row, col);
+        if (c == 2 && mask > -1.0f && mask < 1.0f) ++fractional;
+      }
+    }
+  }
+  EXPECT_GT(fractional, 0);
+  EXPECT_EQ(coarse_energy.Window(observation_, pose).output_width, kInputPx);
 }
 
 TEST_F(CnnEnergyTest, RefusesNetworksOfDifferentInputs) {

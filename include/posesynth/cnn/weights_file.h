@@ -18,15 +18,28 @@ namespace posesynth {
 // so that they enter C1 on the scale of the other four channels (+-1)
 // instead of +-1000 against first-layer weights of about +-0.14, which
 // saturates C1's tanh before any training.
+//
+// Supersampling (posesynth's, docs/cnn_energy_probe.md): the paper samples the
+// window on the S x S input grid, one image pixel per input pixel (nearest
+// neighbour), so that a motion of a fraction of an input pixel changes the
+// input in jumps and the energy is rough at the scale continuous refinement
+// works on. With supersampling k each input pixel is the mean of the k x k
+// samples of the same window on a kS x kS grid (rendered at kS x kS): a box
+// filter, so that edges and depths enter as fractions. k = 1: the paper.
 struct CnnInputEncoding {
   double depth_clip_diameters = 0.0;  // 0: the paper's millimetres
+  int supersampling = 1;
+
+  static constexpr int kMaxSupersampling = 8;
 
   bool depth_in_millimetres() const { return depth_clip_diameters == 0.0; }
-  // Throws posesynth::Error on a negative or non-finite clip.
+  // Throws posesynth::Error on a negative or non-finite clip, or a
+  // supersampling outside 1..kMaxSupersampling.
   void Validate() const;
   std::string ToString() const;
   bool operator==(const CnnInputEncoding& other) const {
-    return depth_clip_diameters == other.depth_clip_diameters;
+    return depth_clip_diameters == other.depth_clip_diameters &&
+           supersampling == other.supersampling;
   }
 };
 

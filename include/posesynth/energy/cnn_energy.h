@@ -29,8 +29,11 @@ struct CnnEnergyConfig {
 // rule shared with BrachmannEnergy), sampled on an S x S grid with S the
 // network's input size (100 in the paper: larger windows are downsampled,
 // and smaller ones upsampled by the same nearest-neighbour sampling so that
-// all poses of a batch share one input size), and six channels are fed to
-// the EnergyNetwork. At window pixel p, sampling image pixel q
+// all poses of a batch share one input size; with the weights'
+// CnnInputEncoding::supersampling k, each input pixel is the mean of the
+// k x k pixels of the same window sampled on a kS x kS grid), and six
+// channels are fed to the EnergyNetwork. At window pixel p, sampling image
+// pixel q
 // (WindowSamplePixel), with t_z the z of H's translation:
 //   0 observed depth   D(q) - t_z in mm;   0 where q has no depth or lies
 //                      outside the image
@@ -110,6 +113,7 @@ class CnnEnergy : public Energy {
   std::vector<std::shared_ptr<EnergyNetwork>> networks_;
   CnnEnergyConfig config_;
   int size_px_;
+  int supersampling_;  // CnnInputEncoding::supersampling of the networks
   ObjectRenderer renderer_;
   std::unique_ptr<BrachmannEnergy> brachmann_;  // made on first use
 };
