@@ -53,7 +53,6 @@ int Run() {
   if (FLAGS_threads < 1) throw Error("--threads must be >= 1");
   RasterizeOnTheDrawingThread();
   const BopDataset dataset(FLAGS_dataset);
-  std::vector<int> obj_ids = ParseIdList("objects", FLAGS_objects);
   std::vector<std::string> schemes = SplitList(FLAGS_ablate_schemes);
   if (schemes.empty()) schemes = RefinementSchemeNames();
   const RefinementConfig refinement = EstimatorConfigFromFlags().refinement;
@@ -67,24 +66,14 @@ int Run() {
             << gflags::CommandlineFlagsIntoString();
 
   const Forest forest = LoadForestWithFlags(FLAGS_forest);
-  if (obj_ids.empty()) {
-    for (const ForestObject& object : forest.objects()) {
-      obj_ids.push_back(object.obj_id);
-    }
-  }
-  CheckForestKnows(forest, FLAGS_forest, obj_ids);
-  std::map<int, ObjectModel> models;
-  std::map<int, std::unique_ptr<PoseErrors>> errors;
-  for (const int obj_id : obj_ids) {
-    models[obj_id] = dataset.LoadModel(obj_id);
-    errors[obj_id] =
-        std::make_unique<PoseErrors>(dataset.LoadEvalModel(obj_id));
-  }
+  const JudgedObjects objects = LoadJudgedObjects(dataset, forest);
+  const std::map<int, ObjectModel>& models = objects.models;
+  const std::map<int, std::unique_ptr<PoseErrors>>& errors = objects.errors;
 
   // The instances, grouped by frame (the forest runs once per frame).
   const std::vector<FrameToRun> frames =
       SelectInstances(dataset, FLAGS_split, ListFrames(dataset, FLAGS_split),
-                      obj_ids, FLAGS_ablate_max_instances);
+                      objects.obj_ids, FLAGS_ablate_max_instances);
   if (frames.empty()) throw Error("no instance of the selected objects");
   int num_instances = 0;
   for (const FrameToRun& frame : frames)

@@ -91,7 +91,6 @@ int Run() {
     throw Error("--probe_occlusion_split must be in (0, 1)");
   RasterizeOnTheDrawingThread();
   const BopDataset dataset(FLAGS_dataset);
-  std::vector<int> obj_ids = ParseIdList("objects", FLAGS_objects);
   MakeProbeEnergy(FLAGS_energy);  // throws on bad flags
   MakeProbeEnergy(FLAGS_probe_reference_energy);
   EnergyProbeOptions options;
@@ -106,22 +105,12 @@ int Run() {
             << gflags::CommandlineFlagsIntoString();
 
   const Forest forest = LoadForestWithFlags(FLAGS_forest);
-  if (obj_ids.empty()) {
-    for (const ForestObject& object : forest.objects()) {
-      obj_ids.push_back(object.obj_id);
-    }
-  }
-  CheckForestKnows(forest, FLAGS_forest, obj_ids);
-  std::map<int, ObjectModel> models;
-  std::map<int, std::unique_ptr<PoseErrors>> errors;
-  for (const int obj_id : obj_ids) {
-    models[obj_id] = dataset.LoadModel(obj_id);
-    errors[obj_id] =
-        std::make_unique<PoseErrors>(dataset.LoadEvalModel(obj_id));
-  }
+  const JudgedObjects objects = LoadJudgedObjects(dataset, forest);
+  const std::map<int, ObjectModel>& models = objects.models;
+  const std::map<int, std::unique_ptr<PoseErrors>>& errors = objects.errors;
   const std::vector<FrameToRun> frames =
       SelectInstances(dataset, FLAGS_split, ListFrames(dataset, FLAGS_split),
-                      obj_ids, FLAGS_probe_max_instances);
+                      objects.obj_ids, FLAGS_probe_max_instances);
   if (frames.empty()) throw Error("no instance of the selected objects");
 
   std::vector<std::vector<EnergyProbeRecord>> records(frames.size());
