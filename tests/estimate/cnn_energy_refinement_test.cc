@@ -20,7 +20,8 @@ using testing::MakeSyntheticFrame;
 using testing::SyntheticFrame;
 using testing::SyntheticFrameOptions;
 
-class CnnEnergyRefinementTest : public ::testing::Test {
+// Parameter: the input's supersampling (CnnInputEncoding), 1 the paper's.
+class CnnEnergyRefinementTest : public ::testing::TestWithParam<int> {
  protected:
   static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
 
@@ -31,6 +32,10 @@ class CnnEnergyRefinementTest : public ::testing::Test {
     architecture.conv4 = architecture.fc1 = architecture.fc2 = 4;
     Rng rng(7);
     auto network = std::make_shared<EnergyNetwork>(architecture, rng);
+    CnnInputEncoding encoding;
+    encoding.depth_clip_diameters = 1.0;
+    encoding.supersampling = GetParam();
+    network->SetInputEncoding(encoding);
     CnnEnergyConfig config;
     config.max_triangles = 2000;
     energy_ = std::make_unique<CnnEnergy>(network, config);
@@ -52,7 +57,7 @@ class CnnEnergyRefinementTest : public ::testing::Test {
   std::unique_ptr<CnnEnergy> energy_;
 };
 
-TEST_F(CnnEnergyRefinementTest, CeresNeverRaisesTheLearnedEnergy) {
+TEST_P(CnnEnergyRefinementTest, CeresNeverRaisesTheLearnedEnergy) {
   const Observation observation = frame_.observation();
   const Pose start = Start();
   const ScoredPose scored{start, energy_->Evaluate(observation, start)};
@@ -73,7 +78,7 @@ TEST_F(CnnEnergyRefinementTest, CeresNeverRaisesTheLearnedEnergy) {
   }
 }
 
-TEST_F(CnnEnergyRefinementTest, InlierThenCeresKeepsTheBestItSaw) {
+TEST_P(CnnEnergyRefinementTest, InlierThenCeresKeepsTheBestItSaw) {
   const Observation observation = frame_.observation();
   RefinementConfig config;
   config.inlier_num_refined = 2;
@@ -95,6 +100,9 @@ TEST_F(CnnEnergyRefinementTest, InlierThenCeresKeepsTheBestItSaw) {
   EXPECT_NEAR(energy_->Evaluate(observation, result.pose), result.energy,
               1e-4 * (1.0 + std::abs(result.energy)));
 }
+
+INSTANTIATE_TEST_SUITE_P(Supersampling, CnnEnergyRefinementTest,
+                         ::testing::Values(1, 3));
 
 }  // namespace
 }  // namespace posesynth
