@@ -2,8 +2,9 @@
 // says they are: the demo's network (16/16/16/32 kernels, 32/32 neurons,
 // 40x40 input, depth in diameters clipped to +-1), f alone with the mean
 // pool for the demo, and E = 10 E_B + f at 640x480 with either pool (the
-// two experts whose mean posesynth_estimate takes); each trained file beside
-// its initial weights, the chance baseline, of the same network and seed.
+// two experts whose mean posesynth_estimate takes), and f alone at 640x480
+// on supersampled input; each trained file beside its initial weights, the
+// chance baseline, of the same network and seed.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -29,7 +30,8 @@ CnnArchitecture DemoArchitecture(GlobalPool global_pool) {
 }
 
 void ExpectTrainedBesideInitial(const std::string& name, GlobalPool global_pool,
-                                double brachmann_weight) {
+                                double brachmann_weight,
+                                int supersampling = 1) {
   SCOPED_TRACE(name);
   const WeightsBlock trained = ReadWeightsFile(kModels + name + ".pscnn");
   const WeightsBlock initial =
@@ -38,6 +40,7 @@ void ExpectTrainedBesideInitial(const std::string& name, GlobalPool global_pool,
     EXPECT_EQ(block->header.architecture, DemoArchitecture(global_pool));
     EXPECT_EQ(block->header.input_encoding.depth_clip_diameters, 1.0);
     EXPECT_EQ(block->header.brachmann_weight, brachmann_weight);
+    EXPECT_EQ(block->header.input_encoding.supersampling, supersampling);
   }
   EXPECT_EQ(trained.header.seed, initial.header.seed);
   EXPECT_NE(trained.parameters, initial.parameters);
@@ -50,6 +53,10 @@ TEST(ShippedWeights, TheDemosNetworkIsTheLearnedEnergyAlone) {
 TEST(ShippedWeights, The640NetworksWeighBrachmannsEnergyByTen) {
   ExpectTrainedBesideInitial("cnn_lmo_640", GlobalPool::kMean, 10.0);
   ExpectTrainedBesideInitial("cnn_lmo_640_max", GlobalPool::kMax, 10.0);
+}
+
+TEST(ShippedWeights, The640SupersampledNetworkIsTheLearnedEnergyAlone) {
+  ExpectTrainedBesideInitial("cnn_lmo_640_ss3", GlobalPool::kMean, 0.0, 3);
 }
 
 }  // namespace
