@@ -126,6 +126,22 @@ DEFINE_int32(cnn_search_positives,
              "with --cnn_search_negatives: the search's correct poses (by "
              "the criterion) added per step as positives beside H_gt "
              "(posesynth's); 0: H_gt alone");
+DEFINE_int32(cnn_near_pairs,
+             posesynth::flag_defaults::kTrainer.near_ranking.pairs,
+             "pairs of poses near the truth per step whose nearer pose is "
+             "asked to have the lower energy (posesynth's, "
+             "docs/cnn_energy_probe.md); 0: the paper's gradient only");
+DEFINE_double(
+    cnn_near_sigma_rotation_rad,
+    posesynth::flag_defaults::kTrainer.near_ranking.sigmas.rotation_rad,
+    "with --cnn_near_pairs: the farther pose's rotation sigma");
+DEFINE_double(
+    cnn_near_sigma_translation_mm,
+    posesynth::flag_defaults::kTrainer.near_ranking.sigmas.translation_mm,
+    "with --cnn_near_pairs: the farther pose's translation sigma");
+DEFINE_double(cnn_near_weight,
+              posesynth::flag_defaults::kTrainer.near_ranking.weight,
+              "with --cnn_near_pairs: the ranking term's weight");
 DEFINE_int32(cnn_metropolis_steps,
              posesynth::flag_defaults::kTrainer.metropolis.num_steps,
              "Metropolis steps (Sec. 3.4)");
@@ -264,6 +280,10 @@ int Run() {
   config.truth_spread.count = FLAGS_cnn_truth_spread_count;
   config.search_negatives = FLAGS_cnn_search_negatives;
   config.search_positives = FLAGS_cnn_search_positives;
+  config.near_ranking.pairs = FLAGS_cnn_near_pairs;
+  config.near_ranking.sigmas = {FLAGS_cnn_near_sigma_rotation_rad,
+                                FLAGS_cnn_near_sigma_translation_mm};
+  config.near_ranking.weight = FLAGS_cnn_near_weight;
   config.truth_spread.sigmas = {FLAGS_cnn_truth_spread_rotation_rad,
                                 FLAGS_cnn_truth_spread_translation_mm};
   config.num_steps = FLAGS_cnn_steps;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "posesynth/core/error.h"
+#include "posesynth/core/se3.h"
 #include "posesynth/eval/pose_errors.h"
 
 namespace posesynth {
@@ -124,6 +125,11 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
         "MaximumLikelihoodTrainer: search_negatives and search_positives "
         "must be >= 0");
   }
+  if (config.near_ranking.pairs < 0 || !(config.near_ranking.weight >= 0.0)) {
+    throw Error(
+        "MaximumLikelihoodTrainer: near_ranking needs pairs >= 0 and a "
+        "weight >= 0");
+  }
   if (config.truth_spread.count < 1) {
     throw Error("MaximumLikelihoodTrainer: truth_spread.count must be >= 1");
   }
@@ -158,6 +164,34 @@ void LogChainDistances(const Pose& truth, const Pose& start,
 }
 
 }  // namespace
+
+Pose NearerPose(const Pose& from, const Pose& to, double u) {
+  const Eigen::Vector3d omega =
+      SO3Log(from.rotation().transpose() * to.rotation());
+  return Pose(from.rotation() * SO3Exp(u * omega),
+              (1.0 - u) * from.translation_mm() + u * to.translation_mm());
+}
+
+LikelihoodGradientBatch MakeNearRankingBatch(const std::vector<Pose>& near,
+                                             const std::vector<Pose>& far,
+                                             const std::vector<double>& e_near,
+                                             const std::vector<double>& e_far,
+                                             double weight) {
+  if (near.size() != far.size() || e_near.size() != near.size() ||
+      e_far.size() != far.size()) {
+    throw Error("MakeNearRankingBatch: pairs and energies differ in count");
+  }
+  LikelihoodGradientBatch batch;
+  const double per_pair = near.empty() ? 0.0 : weight / near.size();
+  for (size_t k = 0; k < near.size(); ++k) {
+    const double s = 1.0 / (1.0 + std::exp(e_far[k] - e_near[k]));
+    batch.poses.push_back(near[k]);
+    batch.weights.push_back(per_pair * s);
+    batch.poses.push_back(far[k]);
+    batch.weights.push_back(-per_pair * s);
+  }
+  return batch;
+}
 
 TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   const TrainingExample& training = examples_.at(example);
@@ -207,6 +241,33 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
                        search.poses.end());
     batch.weights.insert(batch.weights.end(), search.weights.begin() + 1,
                          search.weights.end());
+  }
+  if (config_.near_ranking.pairs > 0) {
+    const MetropolisProposal proposal(config_.near_ranking.sigmas);
+    std::vector<Pose> near, far, both;
+    for (int k = 0; k < config_.near_ranking.pairs; ++k) {
+      far.push_back(proposal.Propose(training.ground_truth, rng));
+      near.push_back(
+          NearerPose(training.ground_truth, far.back(), rng.Uniform()));
+      both.push_back(near.back());
+      both.push_back(far.back());
+    }
+    std::vector<double> energies = network_.Forward(training.make_input(both));
+    if (training.fixed_energy) {
+      const std::vector<double> fixed_part = training.fixed_energy(both);
+      for (size_t k = 0; k < energies.size(); ++k) energies[k] += fixed_part[k];
+    }
+    std::vector<double> e_near, e_far;
+    for (size_t k = 0; k < energies.size(); k += 2) {
+      e_near.push_back(energies[k]);
+      e_far.push_back(energies[k + 1]);
+    }
+    const LikelihoodGradientBatch ranking = MakeNearRankingBatch(
+        near, far, e_near, e_far, config_.near_ranking.weight);
+    batch.poses.insert(batch.poses.end(), ranking.poses.begin(),
+                       ranking.poses.end());
+    batch.weights.insert(batch.weights.end(), ranking.weights.begin(),
+                         ranking.weights.end());
   }
   const CnnInput input = training.make_input(batch.poses);
   network_.ZeroGradient();

@@ -383,6 +383,95 @@ TEST_F(MaximumLikelihoodTrainerTest, LogsWhereEachChainRanAgainstTheTruth) {
   }
 }
 
+TEST_F(MaximumLikelihoodTrainerTest, NearerPoseLiesOnThePathFromTheTruth) {
+  const Pose from(SO3Exp(Eigen::Vector3d(0.2, 0.1, -0.4)),
+                  Eigen::Vector3d(5, -3, 700));
+  const Pose to(SO3Exp(Eigen::Vector3d(0.0, 0.9, 0.3)),
+                Eigen::Vector3d(25, 7, 740));
+  const Pose mid = NearerPose(from, to, 0.25);
+  const double whole = RotationAngleBetween(from.rotation(), to.rotation());
+  EXPECT_NEAR(RotationAngleBetween(from.rotation(), mid.rotation()),
+              0.25 * whole, 1e-9);
+  EXPECT_NEAR(RotationAngleBetween(mid.rotation(), to.rotation()), 0.75 * whole,
+              1e-9);
+  EXPECT_NEAR((mid.translation_mm() - Eigen::Vector3d(10, -0.5, 710)).norm(),
+              0.0, 1e-9);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, RankingBatchIsTheSoftplusGradient) {
+  // L_R = (w / n) sum softplus(E_near - E_far): each pair's weight is
+  // (w / n) sigmoid(E_near - E_far), + on the nearer pose, - on the farther.
+  const Pose a, b(Eigen::Matrix3d::Identity(), Eigen::Vector3d(1, 0, 0));
+  const LikelihoodGradientBatch batch =
+      MakeNearRankingBatch({a, a}, {b, b}, {0.0, 3.0}, {0.0, 1.0}, 4.0);
+  ASSERT_EQ(batch.poses.size(), 4u);
+  EXPECT_NEAR(batch.weights[0], 2.0 * 0.5, 1e-12);
+  EXPECT_NEAR(batch.weights[1], -2.0 * 0.5, 1e-12);
+  const double s = 1.0 / (1.0 + std::exp(-2.0));
+  EXPECT_NEAR(batch.weights[2], 2.0 * s, 1e-12);
+  EXPECT_NEAR(batch.weights[3], -2.0 * s, 1e-12);
+  EXPECT_THROW(MakeNearRankingBatch({a}, {b, b}, {0.0}, {0.0, 1.0}, 1.0),
+               Error);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, RankingStepsOrderPosesNearTheTruth) {
+  // Steps on L_R alone order (nearer, farther) pairs around the truth that
+  // the steps never saw: the mean of E(far) - E(near) over fresh pairs rises,
+  // and falls when the pairs are given the wrong way round. (On this toy
+  // problem maximum likelihood alone orders them as well, so the trainer's
+  // use of the term is measured by the runs of docs/cnn_energy_probe.md.)
+  const TrainingExample example = ToyExamples(1, 29)[0];
+  auto pairs = [&](uint64_t seed, std::vector<Pose>* near,
+                   std::vector<Pose>* far) {
+    Rng rng(seed);
+    for (int k = 0; k < 30; ++k) {
+      far->push_back(Perturbed(example.ground_truth, 0.1, 6.0, rng));
+      near->push_back(
+          NearerPose(example.ground_truth, far->back(), rng.Uniform(0.2, 0.8)));
+    }
+  };
+  std::vector<Pose> test_near, test_far;
+  pairs(41, &test_near, &test_far);
+  auto margin = [&](const EnergyNetwork& network) {
+    const std::vector<double> e_near =
+        network.Forward(example.make_input(test_near));
+    const std::vector<double> e_far =
+        network.Forward(example.make_input(test_far));
+    double sum = 0.0;
+    for (size_t k = 0; k < e_near.size(); ++k) sum += e_far[k] - e_near[k];
+    return sum / e_near.size();
+  };
+  auto trained = [&](bool right_way_round) {
+    Rng init(13);
+    EnergyNetwork network(TinyArchitecture(), init);
+    network.ScaleOutputLayer(10.0);
+    for (int step = 0; step < 10; ++step) {
+      std::vector<Pose> near, far;
+      pairs(100 + step, &near, &far);
+      if (!right_way_round) std::swap(near, far);
+      const LikelihoodGradientBatch batch = MakeNearRankingBatch(
+          near, far, network.Forward(example.make_input(near)),
+          network.Forward(example.make_input(far)), 1.0);
+      network.ZeroGradient();
+      network.AccumulateGradient(example.make_input(batch.poses),
+                                 batch.weights);
+      network.SgdStep(1e-2);
+    }
+    return margin(network);
+  };
+  Rng init(13);
+  EnergyNetwork initial(TinyArchitecture(), init);
+  initial.ScaleOutputLayer(10.0);
+  const double before = margin(initial);
+  const double right = trained(true), wrong = trained(false);
+  std::printf(
+      "E(far) - E(near) on fresh pairs: %.4f -> %.4f (%.4f the wrong "
+      "way round)\n",
+      before, right, wrong);
+  EXPECT_GT(right, before + 1e-3);
+  EXPECT_LT(wrong, before - 1e-3);
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, SearchPositivesJoinTheTruth) {
   // The first step's logged share is that of the positives among P u S, on
   // the same network and chain: a correct candidate beside H_gt adds to it

@@ -88,6 +88,33 @@ LikelihoodGradientBatch MakeSearchLikelihoodBatch(
     const std::vector<Pose>& wrong_candidates,
     const std::vector<double>& energies, double* positive_share);
 
+// posesynth's addition: the order of poses near the truth. Maximum
+// likelihood asks only that E(H_gt) be low against the chain's samples; the
+// learned energy's minimum ends a pixel or two off the truth
+// (docs/cnn_energy_probe.md), where continuous refinement needs it ordered.
+// Each step draws `pairs` poses H_far around H_gt (the proposal with
+// `sigmas`) and for each H_near at a uniform fraction u of the way from H_gt
+// to it (NearerPose), and adds the gradient of
+//   L_R = (weight / pairs) sum softplus(E(H_near) - E(H_far)),
+//   dL_R/dtheta = (weight / pairs) sum s (dE(H_near) - dE(H_far)),
+// s = sigmoid(E(H_near) - E(H_far)): the nearer pose is asked to have the
+// lower energy. pairs 0: the paper's gradient only.
+struct NearTruthRanking {
+  int pairs = 0;
+  ProposalSigmas sigmas{0.05, 10.0};
+  double weight = 1.0;
+};
+// The pose a fraction u of the way from `from` to `to`: R_from exp(u
+// log(R_from^T R_to)), (1 - u) t_from + u t_to.
+Pose NearerPose(const Pose& from, const Pose& to, double u);
+// The batch of L_R's gradient for pairs (near[k], far[k]) of energies
+// e_near[k], e_far[k] before the step.
+LikelihoodGradientBatch MakeNearRankingBatch(const std::vector<Pose>& near,
+                                             const std::vector<Pose>& far,
+                                             const std::vector<double>& e_near,
+                                             const std::vector<double>& e_far,
+                                             double weight);
+
 // How the SGD step follows the gradient g of the per-image loss.
 enum class StepRule {
   kSgd,              // theta <- theta - rate g (Sec. 4.2, the paper)
@@ -115,6 +142,7 @@ struct TrainerConfig {
   // With search negatives, at most this many of the search's correct poses
   // (ChainStart) join H_gt as positives of L_S. 0: H_gt alone.
   int search_positives = 0;
+  NearTruthRanking near_ranking;
   int num_steps = 100;
   // Validation after every validation_interval steps (Sec. 4.2: every 5th).
   int validation_interval = 5;
@@ -131,7 +159,8 @@ struct TrainerConfig {
 //   3. theta <- theta - rate_t (dE(H_gt) - mean_k dE(H_k))
 //      (MakeLikelihoodGradientBatch, LearningRateSchedule; or the
 //      layer-normalised step of that gradient, StepRule), with
-//      search_negatives > 0 plus the gradient of L_S;
+//      search_negatives > 0 plus the gradient of L_S, with
+//      near_ranking.pairs > 0 plus that of L_R;
 // and after every validation_interval steps the percent of correct poses on
 // the validation set (Validator); the weights with the highest percentage
 // are kept as the best. The network passed in is trained in place; the
