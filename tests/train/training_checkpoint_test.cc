@@ -144,33 +144,38 @@ TEST(TrainingCheckpointTest, ReadsVersionOneRowsWithoutDiagnostics) {
   std::remove(path.c_str());
 }
 
+// ExampleState written as checkpoint `version` 2 or 3: the rows of version
+// 4 without the chain's distances, and for version 2 without the search's
+// truth share.
+void WriteExampleStateAsVersion(const std::string& path, uint32_t version) {
+  const TrainingState state = ExampleState();
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  PutHeaderOfExampleState(out, version);
+  for (const TrainingLogRow& row : state.log) {
+    Put(out, int32_t{row.step});
+    for (double v : {row.energy_ground_truth, row.mean_sample_energy,
+                     row.min_sample_energy, row.acceptance_rate,
+                     row.learning_rate, row.validation_accuracy, row.seconds}) {
+      Put(out, v);
+    }
+    Put(out, int32_t{row.validation_instances});
+    if (version >= 3) Put(out, row.search_truth_share);
+    for (const std::vector<double>* values :
+         {&row.saturated_share, &row.gradient_norm, &row.step_norm}) {
+      Put(out, static_cast<uint32_t>(values->size()));
+      for (double v : *values) Put(out, v);
+    }
+  }
+  WriteWeights(out, {state.header, state.parameters});
+  WriteWeights(out, {state.header, state.best_parameters});
+  out.write("PSEND", 5);
+}
+
 TEST(TrainingCheckpointTest, ReadsVersionTwoRowsWithoutSearchShare) {
-  // A version-2 checkpoint: the rows of version 3 without
-  // search_truth_share, which reads as -1 (no search negatives).
+  // search_truth_share reads as -1 (no search negatives).
   const TrainingState state = ExampleState();
   const std::string path = TempPath("v2.ckpt");
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    PutHeaderOfExampleState(out, 2);
-    for (const TrainingLogRow& row : state.log) {
-      Put(out, int32_t{row.step});
-      for (double v :
-           {row.energy_ground_truth, row.mean_sample_energy,
-            row.min_sample_energy, row.acceptance_rate, row.learning_rate,
-            row.validation_accuracy, row.seconds}) {
-        Put(out, v);
-      }
-      Put(out, int32_t{row.validation_instances});
-      for (const std::vector<double>* values :
-           {&row.saturated_share, &row.gradient_norm, &row.step_norm}) {
-        Put(out, static_cast<uint32_t>(values->size()));
-        for (double v : *values) Put(out, v);
-      }
-    }
-    WriteWeights(out, {state.header, state.parameters});
-    WriteWeights(out, {state.header, state.best_parameters});
-    out.write("PSEND", 5);
-  }
+  WriteExampleStateAsVersion(path, 2);
   const TrainingState read = ReadCheckpoint(path);
   ASSERT_EQ(read.log.size(), 2u);
   EXPECT_EQ(read.log[1].validation_instances, 64);
@@ -181,33 +186,10 @@ TEST(TrainingCheckpointTest, ReadsVersionTwoRowsWithoutSearchShare) {
 }
 
 TEST(TrainingCheckpointTest, ReadsVersionThreeRowsWithoutChainDistances) {
-  // A version-3 checkpoint: the rows of version 4 without the chain's
-  // distances from the truth, which read as -1 (not logged).
+  // The chain's distances from the truth read as -1 (not logged).
   const TrainingState state = ExampleState();
   const std::string path = TempPath("v3.ckpt");
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    PutHeaderOfExampleState(out, 3);
-    for (const TrainingLogRow& row : state.log) {
-      Put(out, int32_t{row.step});
-      for (double v :
-           {row.energy_ground_truth, row.mean_sample_energy,
-            row.min_sample_energy, row.acceptance_rate, row.learning_rate,
-            row.validation_accuracy, row.seconds}) {
-        Put(out, v);
-      }
-      Put(out, int32_t{row.validation_instances});
-      Put(out, row.search_truth_share);
-      for (const std::vector<double>* values :
-           {&row.saturated_share, &row.gradient_norm, &row.step_norm}) {
-        Put(out, static_cast<uint32_t>(values->size()));
-        for (double v : *values) Put(out, v);
-      }
-    }
-    WriteWeights(out, {state.header, state.parameters});
-    WriteWeights(out, {state.header, state.best_parameters});
-    out.write("PSEND", 5);
-  }
+  WriteExampleStateAsVersion(path, 3);
   const TrainingState read = ReadCheckpoint(path);
   ASSERT_EQ(read.log.size(), 2u);
   EXPECT_EQ(read.log[1].search_truth_share, 0.625);
