@@ -19,7 +19,6 @@
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
@@ -39,6 +38,7 @@
 #include "posesynth/eval/pose_errors.h"
 #include "posesynth/forest/forest.h"
 #include "posesynth/io/bop_dataset.h"
+#include "posesynth/io/image_io.h"
 #include "posesynth/render/rasterizer_threads.h"
 #include "posesynth/render/render_allocator.h"
 
@@ -58,14 +58,6 @@ DEFINE_string(probe_output, "",
 
 namespace posesynth {
 namespace {
-
-void WritePng(const std::string& path, const cv::Mat& image) {
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png)) {
-    throw Error(path + ": cannot encode the PNG");
-  }
-  WriteFileAtomically(path, std::string(png.begin(), png.end()));
-}
 
 // --energy or --probe_reference_energy: a factory energy, or "oracle" (the
 // diagnostic of the truth's own error, OracleEnergy, judged per instance).
@@ -95,9 +87,9 @@ int Run() {
   MakeProbeEnergy(FLAGS_probe_reference_energy);
   EnergyProbeOptions options;
   options.path_points = FLAGS_probe_path_points;
-  for (int k = -FLAGS_probe_profile_px;
-       FLAGS_probe_profile_px > 0 && k <= FLAGS_probe_profile_px; ++k) {
-    options.profile_offsets_px.push_back(k);
+  if (FLAGS_probe_profile_px > 0) {
+    for (int k = -FLAGS_probe_profile_px; k <= FLAGS_probe_profile_px; ++k)
+      options.profile_offsets_px.push_back(k);
   }
 
   LOG(INFO) << "posesynth_probe_energy: seed " << FLAGS_seed << ", E_a "
@@ -172,14 +164,16 @@ int Run() {
     WriteFileAtomically(out + ".txt", table);
     WriteFileAtomically(out + "_instances.csv", ProbeInstancesCsv(all));
     WriteFileAtomically(out + "_paths.csv", ProbePathsCsv(all));
-    WritePng(out + "_paths.png",
-             DrawProbePaths(all, FLAGS_energy, FLAGS_probe_reference_energy));
+    WriteColorImage(
+        out + "_paths.png",
+        DrawProbePaths(all, FLAGS_energy, FLAGS_probe_reference_energy));
     if (!options.profile_offsets_px.empty()) {
       WriteFileAtomically(out + "_profiles.csv",
                           ProbeProfilesCsv(all, options.profile_offsets_px));
-      WritePng(out + "_profiles.png",
-               DrawProbeProfiles(all, options.profile_offsets_px, FLAGS_energy,
-                                 FLAGS_probe_reference_energy));
+      WriteColorImage(
+          out + "_profiles.png",
+          DrawProbeProfiles(all, options.profile_offsets_px, FLAGS_energy,
+                            FLAGS_probe_reference_energy));
     }
     LOG(INFO) << "wrote " << out << ".txt, " << out << "_instances.csv, " << out
               << "_paths.csv, " << out << "_paths.png"

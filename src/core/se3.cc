@@ -100,4 +100,11 @@ Vector6d SE3Log(const Pose& pose) {
   return xi;
 }
 
+Pose InterpolatePose(const Pose& from, const Pose& to, double t) {
+  const Eigen::Vector3d omega =
+      SO3Log(from.rotation().transpose() * to.rotation());
+  return Pose(from.rotation() * SO3Exp(t * omega),
+              (1.0 - t) * from.translation_mm() + t * to.translation_mm());
+}
+
 }  // namespace posesynth

@@ -17,15 +17,11 @@ std::vector<Pose> PathPoses(const Pose& from, const Pose& to, int num_points) {
     throw Error("PathPoses: need at least 2 points, got " +
                 std::to_string(num_points));
   }
-  const Eigen::Vector3d omega =
-      SO3Log(from.rotation().transpose() * to.rotation());
   std::vector<Pose> poses;
   poses.reserve(num_points);
   for (int i = 0; i < num_points; ++i) {
-    const double t = static_cast<double>(i) / (num_points - 1);
-    poses.emplace_back(
-        from.rotation() * SO3Exp(t * omega),
-        (1.0 - t) * from.translation_mm() + t * to.translation_mm());
+    poses.push_back(
+        InterpolatePose(from, to, static_cast<double>(i) / (num_points - 1)));
   }
   return poses;
 }

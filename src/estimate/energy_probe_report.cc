@@ -27,18 +27,6 @@ PathShape DescribePath(const std::vector<double>& energies) {
 
 namespace {
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const size_t middle = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + middle, values.end());
-  double median = values[middle];
-  if (values.size() % 2 == 0) {
-    median = 0.5 * (median +
-                    *std::max_element(values.begin(), values.begin() + middle));
-  }
-  return median;
-}
-
 double Quantile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -89,9 +77,9 @@ ProbeGroupRow Summarise(
   }
   ProbeGroupRow::Search* searches[2] = {&row.a, &row.b};
   for (int s = 0; s < 2; ++s) {
-    searches[s]->median_truth_rank_candidates = Median(ranks[s]);
-    searches[s]->median_rotation_error_deg = Median(rotations[s]);
-    searches[s]->median_translation_error_mm = Median(translations[s]);
+    searches[s]->median_truth_rank_candidates = Quantile(ranks[s], 0.5);
+    searches[s]->median_rotation_error_deg = Quantile(rotations[s], 0.5);
+    searches[s]->median_translation_error_mm = Quantile(translations[s], 0.5);
   }
   return row;
 }
@@ -224,7 +212,7 @@ std::string ProbeProfileTable(const std::vector<EnergyProbeRecord>& records,
         minima += shape.interior_minima;
       }
       std::snprintf(line, sizeof(line), " | %4.1f %5.2f %6.2f  ",
-                    Median(argmins),
+                    Quantile(argmins, 0.5),
                     count > 0 ? static_cast<double>(at_truth) / count : 0.0,
                     count > 0 ? static_cast<double>(minima) / count : 0.0);
       out << line;

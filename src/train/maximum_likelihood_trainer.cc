@@ -19,6 +19,27 @@ bool SamePose(const Pose& a, const Pose& b) {
          a.translation_mm() == b.translation_mm();
 }
 
+double Median(std::vector<double> values) {
+  const size_t middle = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + middle, values.end());
+  return values[middle];
+}
+
+// Where the chain ran against the truth (TrainingLogRow's chain_* fields).
+void LogChainDistances(const Pose& truth, const Pose& start,
+                       const std::vector<Pose>& samples, TrainingLogRow& row) {
+  row.chain_start_rotation_deg = PoseErrors::RotationErrorDeg(start, truth);
+  row.chain_start_translation_mm = PoseErrors::TranslationErrorMm(start, truth);
+  if (samples.empty()) return;
+  std::vector<double> rotations, translations;
+  for (const Pose& sample : samples) {
+    rotations.push_back(PoseErrors::RotationErrorDeg(sample, truth));
+    translations.push_back(PoseErrors::TranslationErrorMm(sample, truth));
+  }
+  row.chain_rotation_deg = Median(rotations);
+  row.chain_translation_mm = Median(translations);
+}
+
 bool FileExists(const std::string& path) { return std::ifstream(path).good(); }
 
 std::string EngineState(Rng& rng) {
@@ -140,38 +161,6 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
   }
 }
 
-namespace {
-
-double Median(std::vector<double> values) {
-  const size_t middle = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + middle, values.end());
-  return values[middle];
-}
-
-// Where the chain ran against the truth (TrainingLogRow's chain_* fields).
-void LogChainDistances(const Pose& truth, const Pose& start,
-                       const std::vector<Pose>& samples, TrainingLogRow& row) {
-  row.chain_start_rotation_deg = PoseErrors::RotationErrorDeg(start, truth);
-  row.chain_start_translation_mm = PoseErrors::TranslationErrorMm(start, truth);
-  if (samples.empty()) return;
-  std::vector<double> rotations, translations;
-  for (const Pose& sample : samples) {
-    rotations.push_back(PoseErrors::RotationErrorDeg(sample, truth));
-    translations.push_back(PoseErrors::TranslationErrorMm(sample, truth));
-  }
-  row.chain_rotation_deg = Median(rotations);
-  row.chain_translation_mm = Median(translations);
-}
-
-}  // namespace
-
-Pose NearerPose(const Pose& from, const Pose& to, double u) {
-  const Eigen::Vector3d omega =
-      SO3Log(from.rotation().transpose() * to.rotation());
-  return Pose(from.rotation() * SO3Exp(u * omega),
-              (1.0 - u) * from.translation_mm() + u * to.translation_mm());
-}
-
 LikelihoodGradientBatch MakeNearRankingBatch(const std::vector<Pose>& near,
                                              const std::vector<Pose>& far,
                                              const std::vector<double>& e_near,
@@ -248,7 +237,7 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
     for (int k = 0; k < config_.near_ranking.pairs; ++k) {
       far.push_back(proposal.Propose(training.ground_truth, rng));
       near.push_back(
-          NearerPose(training.ground_truth, far.back(), rng.Uniform()));
+          InterpolatePose(training.ground_truth, far.back(), rng.Uniform()));
       both.push_back(near.back());
       both.push_back(far.back());
     }

@@ -78,5 +78,20 @@ TEST(SE3Test, PureTranslationHasIdentityV) {
             1e-12);
 }
 
+TEST(InterpolatePoseTest, LiesOnTheGeodesicAndTheStraightLine) {
+  const Pose from(SO3Exp(Eigen::Vector3d(0.2, 0.1, -0.4)),
+                  Eigen::Vector3d(5, -3, 700));
+  const Pose to(SO3Exp(Eigen::Vector3d(0.0, 0.9, 0.3)),
+                Eigen::Vector3d(25, 7, 740));
+  const Pose mid = InterpolatePose(from, to, 0.25);
+  const double whole = RotationAngleBetween(from.rotation(), to.rotation());
+  EXPECT_NEAR(RotationAngleBetween(from.rotation(), mid.rotation()),
+              0.25 * whole, 1e-9);
+  EXPECT_NEAR(RotationAngleBetween(mid.rotation(), to.rotation()), 0.75 * whole,
+              1e-9);
+  EXPECT_NEAR((mid.translation_mm() - Eigen::Vector3d(10, -0.5, 710)).norm(),
+              0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace posesynth

@@ -383,21 +383,6 @@ TEST_F(MaximumLikelihoodTrainerTest, LogsWhereEachChainRanAgainstTheTruth) {
   }
 }
 
-TEST_F(MaximumLikelihoodTrainerTest, NearerPoseLiesOnThePathFromTheTruth) {
-  const Pose from(SO3Exp(Eigen::Vector3d(0.2, 0.1, -0.4)),
-                  Eigen::Vector3d(5, -3, 700));
-  const Pose to(SO3Exp(Eigen::Vector3d(0.0, 0.9, 0.3)),
-                Eigen::Vector3d(25, 7, 740));
-  const Pose mid = NearerPose(from, to, 0.25);
-  const double whole = RotationAngleBetween(from.rotation(), to.rotation());
-  EXPECT_NEAR(RotationAngleBetween(from.rotation(), mid.rotation()),
-              0.25 * whole, 1e-9);
-  EXPECT_NEAR(RotationAngleBetween(mid.rotation(), to.rotation()), 0.75 * whole,
-              1e-9);
-  EXPECT_NEAR((mid.translation_mm() - Eigen::Vector3d(10, -0.5, 710)).norm(),
-              0.0, 1e-9);
-}
-
 TEST_F(MaximumLikelihoodTrainerTest, RankingBatchIsTheSoftplusGradient) {
   // L_R = (w / n) sum softplus(E_near - E_far): each pair's weight is
   // (w / n) sigmoid(E_near - E_far), + on the nearer pose, - on the farther.
@@ -426,8 +411,8 @@ TEST_F(MaximumLikelihoodTrainerTest, RankingStepsOrderPosesNearTheTruth) {
     Rng rng(seed);
     for (int k = 0; k < 30; ++k) {
       far->push_back(Perturbed(example.ground_truth, 0.1, 6.0, rng));
-      near->push_back(
-          NearerPose(example.ground_truth, far->back(), rng.Uniform(0.2, 0.8)));
+      near->push_back(InterpolatePose(example.ground_truth, far->back(),
+                                      rng.Uniform(0.2, 0.8)));
     }
   };
   std::vector<Pose> test_near, test_far;

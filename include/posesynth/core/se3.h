@@ -25,4 +25,10 @@ Eigen::Vector3d SO3Log(const Eigen::Matrix3d& rotation);  // |result| <= pi
 Pose SE3Exp(const Vector6d& xi);  // xi = (omega_rad, v_mm)
 Vector6d SE3Log(const Pose& pose);
 
+// The pose a fraction t of the way from `from` to `to`:
+//   R(t) = R_from exp(t log(R_from^T R_to)),  T(t) = (1 - t) T_from + t T_to,
+// the rotation's geodesic about the object's origin and a straight line in
+// translation (t = 0: from, t = 1: to).
+Pose InterpolatePose(const Pose& from, const Pose& to, double t);
+
 }  // namespace posesynth

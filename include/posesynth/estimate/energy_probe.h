@@ -27,10 +27,9 @@ namespace posesynth {
 // and both energies around the truth along the six pixel-scaled tangent
 // axes of the Ceres stage (AxisProfilePoses).
 
-// Poses on the path from `from` to `to` at t = i / (n - 1), i = 0..n-1:
-//   R(t) = R_from exp(t log(R_from^T R_to)),  T(t) = (1 - t) T_from + t T_to:
-// the rotation's geodesic about the object's origin and a straight line in
-// translation (camera frame, mm). Throws posesynth::Error for n < 2.
+// Poses on the path from `from` to `to` at t = i / (n - 1), i = 0..n-1
+// (InterpolatePose: the rotation's geodesic, a straight line in
+// translation). Throws posesynth::Error for n < 2.
 std::vector<Pose> PathPoses(const Pose& from, const Pose& to, int num_points);
 
 // The six tangent axes of CeresRefinement (rotation about the camera's x, y,

@@ -94,7 +94,7 @@ LikelihoodGradientBatch MakeSearchLikelihoodBatch(
 // (docs/cnn_energy_probe.md), where continuous refinement needs it ordered.
 // Each step draws `pairs` poses H_far around H_gt (the proposal with
 // `sigmas`) and for each H_near at a uniform fraction u of the way from H_gt
-// to it (NearerPose), and adds the gradient of
+// to it (InterpolatePose), and adds the gradient of
 //   L_R = (weight / pairs) sum softplus(E(H_near) - E(H_far)),
 //   dL_R/dtheta = (weight / pairs) sum s (dE(H_near) - dE(H_far)),
 // s = sigmoid(E(H_near) - E(H_far)): the nearer pose is asked to have the
@@ -104,9 +104,6 @@ struct NearTruthRanking {
   ProposalSigmas sigmas{0.05, 10.0};
   double weight = 1.0;
 };
-// The pose a fraction u of the way from `from` to `to`: R_from exp(u
-// log(R_from^T R_to)), (1 - u) t_from + u t_to.
-Pose NearerPose(const Pose& from, const Pose& to, double u);
 // The batch of L_R's gradient for pairs (near[k], far[k]) of energies
 // e_near[k], e_far[k] before the step.
 LikelihoodGradientBatch MakeNearRankingBatch(const std::vector<Pose>& near,
