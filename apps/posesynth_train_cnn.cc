@@ -139,6 +139,11 @@ DEFINE_double(
     cnn_near_sigma_translation_mm,
     posesynth::flag_defaults::kTrainer.near_ranking.sigmas.translation_mm,
     "with --cnn_near_pairs: the farther pose's translation sigma");
+DEFINE_double(cnn_near_sigma_px,
+              posesynth::flag_defaults::kTrainer.near_ranking.sigma_px,
+              "with --cnn_near_pairs: draw the farther pose at this many "
+              "pixels of motion per tangent axis instead (0: the two sigmas "
+              "above)");
 DEFINE_double(cnn_near_weight,
               posesynth::flag_defaults::kTrainer.near_ranking.weight,
               "with --cnn_near_pairs: the ranking term's weight");
@@ -284,6 +289,7 @@ int Run() {
   config.near_ranking.sigmas = {FLAGS_cnn_near_sigma_rotation_rad,
                                 FLAGS_cnn_near_sigma_translation_mm};
   config.near_ranking.weight = FLAGS_cnn_near_weight;
+  config.near_ranking.sigma_px = FLAGS_cnn_near_sigma_px;
   config.truth_spread.sigmas = {FLAGS_cnn_truth_spread_rotation_rad,
                                 FLAGS_cnn_truth_spread_translation_mm};
   config.num_steps = FLAGS_cnn_steps;

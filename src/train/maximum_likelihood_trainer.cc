@@ -9,6 +9,7 @@
 
 #include "posesynth/core/error.h"
 #include "posesynth/core/se3.h"
+#include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/eval/pose_errors.h"
 
 namespace posesynth {
@@ -146,10 +147,20 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
         "MaximumLikelihoodTrainer: search_negatives and search_positives "
         "must be >= 0");
   }
-  if (config.near_ranking.pairs < 0 || !(config.near_ranking.weight >= 0.0)) {
+  if (config.near_ranking.pairs < 0 || !(config.near_ranking.weight >= 0.0) ||
+      !(config.near_ranking.sigma_px >= 0.0)) {
     throw Error(
-        "MaximumLikelihoodTrainer: near_ranking needs pairs >= 0 and a "
-        "weight >= 0");
+        "MaximumLikelihoodTrainer: near_ranking needs pairs >= 0, a weight "
+        ">= 0 and sigma_px >= 0");
+  }
+  if (config.near_ranking.pairs > 0 && config.near_ranking.sigma_px > 0.0) {
+    for (const TrainingExample& example : examples_) {
+      if (!(example.pixel_tangent_steps.minCoeff() > 0.0)) {
+        throw Error(
+            "MaximumLikelihoodTrainer: near_ranking.sigma_px needs every "
+            "example's pixel_tangent_steps");
+      }
+    }
   }
   if (config.truth_spread.count < 1) {
     throw Error("MaximumLikelihoodTrainer: truth_spread.count must be >= 1");
@@ -159,6 +170,27 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
         "MaximumLikelihoodTrainer: need num_steps >= 0 and "
         "validation_interval > 0");
   }
+}
+
+Pose DrawFarPose(const NearTruthRanking& ranking, const Pose& truth,
+                 const Vector6d& pixel_tangent_steps, Rng& rng) {
+  if (!(ranking.sigma_px > 0.0)) {
+    return MetropolisProposal(ranking.sigmas).Propose(truth, rng);
+  }
+  if (!(pixel_tangent_steps.minCoeff() > 0.0)) {
+    throw Error(
+        "DrawFarPose: sigma_px needs the example's pixel_tangent_steps, got "
+        "a step <= 0");
+  }
+  Vector6d u;
+  for (int i = 0; i < kPoseTangentSize; ++i) {
+    u[i] = rng.Gaussian(0.0, ranking.sigma_px);
+  }
+  const ScaledSo3R3Manifold manifold(pixel_tangent_steps);
+  const PoseParameters x = PoseToParameters(truth);
+  PoseParameters far;
+  manifold.Plus(x.data(), u.data(), far.data());
+  return PoseFromParameters(far.data());
 }
 
 LikelihoodGradientBatch MakeNearRankingBatch(const std::vector<Pose>& near,
@@ -232,10 +264,10 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
                          search.weights.end());
   }
   if (config_.near_ranking.pairs > 0) {
-    const MetropolisProposal proposal(config_.near_ranking.sigmas);
     std::vector<Pose> near, far, both;
     for (int k = 0; k < config_.near_ranking.pairs; ++k) {
-      far.push_back(proposal.Propose(training.ground_truth, rng));
+      far.push_back(DrawFarPose(config_.near_ranking, training.ground_truth,
+                                training.pixel_tangent_steps, rng));
       near.push_back(
           InterpolatePose(training.ground_truth, far.back(), rng.Uniform()));
       both.push_back(near.back());

@@ -5,6 +5,7 @@
 
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
+#include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/dataset_runner.h"
 #include "posesynth/train/prediction_memory.h"
 
@@ -84,6 +85,9 @@ std::vector<TrainingExample> MakeTrainingExamples(
   for (const TrainingInstance& instance : instances) {
     TrainingExample& example = examples.emplace_back();
     example.ground_truth = instance.truth;
+    example.pixel_tangent_steps =
+        PixelScaleTangentSteps(*instance.observation.camera, instance.truth,
+                               instance.observation.model->info.diameter_mm);
     example.make_input = [&energy, &instance](const std::vector<Pose>& poses) {
       return energy.MakeInput(instance.observation, poses);
     };

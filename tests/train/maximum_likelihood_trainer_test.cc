@@ -10,6 +10,7 @@
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/se3.h"
+#include "posesynth/estimate/ceres_refinement.h"
 
 namespace posesynth {
 namespace {
@@ -397,6 +398,70 @@ TEST_F(MaximumLikelihoodTrainerTest, RankingBatchIsTheSoftplusGradient) {
   EXPECT_NEAR(batch.weights[3], -2.0 * s, 1e-12);
   EXPECT_THROW(MakeNearRankingBatch({a}, {b, b}, {0.0}, {0.0, 1.0}, 1.0),
                Error);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, FarPosesOnThePixelScaleOfEachAxis) {
+  // With sigma_px, Minus_S(H_far, H_gt) on the manifold of the steps S is
+  // N(0, sigma_px^2) per axis: each axis moves about sigma_px pixels, depth
+  // by its own (larger) step. Without it, the proposal's sigmas in rad / mm.
+  const Pose truth(SO3Exp(Eigen::Vector3d(0.3, -0.2, 0.1)),
+                   Eigen::Vector3d(40, -20, 900));
+  Vector6d steps;
+  steps << 0.004, 0.004, 0.004, 1.6, 1.6, 12.0;
+  const ScaledSo3R3Manifold manifold(steps);
+  const PoseParameters x = PoseToParameters(truth);
+  auto spread = [&](const NearTruthRanking& ranking, const Vector6d& unit) {
+    Rng rng(5);
+    constexpr int kDraws = 4000;
+    Vector6d sum_squares = Vector6d::Zero();
+    for (int k = 0; k < kDraws; ++k) {
+      const PoseParameters y =
+          PoseToParameters(DrawFarPose(ranking, truth, steps, rng));
+      Vector6d u;
+      manifold.Minus(y.data(), x.data(), u.data());
+      sum_squares += (u.cwiseProduct(steps).cwiseQuotient(unit)).cwiseAbs2();
+    }
+    return Vector6d((sum_squares / kDraws).cwiseSqrt());
+  };
+  NearTruthRanking pixels;
+  pixels.sigma_px = 2.0;
+  const Vector6d px = spread(pixels, steps);
+  for (int i = 0; i < kPoseTangentSize; ++i) EXPECT_NEAR(px[i], 2.0, 0.1);
+
+  // The proposal: Ceres' half-angle units are half the Euler angle.
+  NearTruthRanking proposal;
+  proposal.sigmas = {0.05, 10.0};
+  Vector6d physical;
+  physical << 0.5, 0.5, 0.5, 1.0, 1.0, 1.0;
+  const Vector6d metric = spread(proposal, physical);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(metric[i], 0.05, 0.003);
+  for (int i = 3; i < 6; ++i) EXPECT_NEAR(metric[i], 10.0, 0.5);
+
+  Rng rng(1);
+  EXPECT_THROW(DrawFarPose(pixels, truth, Vector6d::Zero(), rng), Error);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, PixelRankingNeedsEachExamplesSteps) {
+  std::vector<TrainingExample> examples = ToyExamples(2, 23);
+  TrainerConfig config = ToyConfig("", 1);
+  config.near_ranking.pairs = 2;
+  config.near_ranking.sigma_px = 2.0;
+  Rng init(2);
+  EnergyNetwork network(TinyArchitecture(), init);
+  auto make = [&] {
+    MaximumLikelihoodTrainer trainer(
+        config, network, examples,
+        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
+        [] { return Validation{}; });
+    return trainer.Run(3).log.size();
+  };
+  EXPECT_THROW(make(), Error);  // the toy examples know no steps
+  for (TrainingExample& example : examples) {
+    example.pixel_tangent_steps << 0.01, 0.01, 0.01, 2.0, 2.0, 10.0;
+  }
+  EXPECT_EQ(make(), 1u);
+  config.near_ranking.sigma_px = -1.0;
+  EXPECT_THROW(make(), Error);
 }
 
 TEST_F(MaximumLikelihoodTrainerTest, RankingStepsOrderPosesNearTheTruth) {

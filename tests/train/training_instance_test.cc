@@ -7,6 +7,7 @@
 #include "../shared_test_data.h"
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/core/error.h"
+#include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/dataset_runner.h"
 
 namespace posesynth {
@@ -153,6 +154,11 @@ TEST_F(TrainingInstanceTest, ExamplesMakeTheEnergysInputsAndItsFixedTerm) {
         truth, Pose(truth.rotation(),
                     truth.translation_mm() + Eigen::Vector3d(20.0, 0.0, 0.0))};
     EXPECT_TRUE(SamePose(paper[i].ground_truth, truth));
+    // The ranking term's pixel scale is the Ceres stage's at the truth.
+    EXPECT_EQ(
+        paper[i].pixel_tangent_steps,
+        PixelScaleTangentSteps(*instances[i].observation.camera, truth,
+                               instances[i].object->model.info.diameter_mm));
     EXPECT_EQ(paper[i].make_input(poses).values,
               energy.MakeInput(instances[i].observation, poses).values);
     EXPECT_FALSE(paper[i].fixed_energy);

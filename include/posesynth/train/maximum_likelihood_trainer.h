@@ -8,6 +8,7 @@
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/core/pose.h"
 #include "posesynth/core/rng.h"
+#include "posesynth/core/se3.h"
 #include "posesynth/train/learning_rate_schedule.h"
 #include "posesynth/train/metropolis_sampler.h"
 #include "posesynth/train/training_checkpoint.h"
@@ -26,6 +27,10 @@ struct TrainingExample {
   // (CnnEnergy::BrachmannTerm). Empty: none (the paper's energy). It adds
   // nothing to the gradient, whose every term is d f / d theta.
   std::function<std::vector<double>(const std::vector<Pose>&)> fixed_energy;
+  // The tangent steps that move the truth's silhouette by about one pixel
+  // along each axis (PixelScaleTangentSteps at ground_truth); zero when
+  // unknown. NearTruthRanking::sigma_px draws its poses on this scale.
+  Vector6d pixel_tangent_steps = Vector6d::Zero();
 };
 
 // A weighted set of poses whose weighted energy sum has the gradient of the
@@ -99,11 +104,23 @@ LikelihoodGradientBatch MakeSearchLikelihoodBatch(
 //   dL_R/dtheta = (weight / pairs) sum s (dE(H_near) - dE(H_far)),
 // s = sigmoid(E(H_near) - E(H_far)): the nearer pose is asked to have the
 // lower energy. pairs 0: the paper's gradient only.
+// With sigma_px > 0, H_far is drawn on the pixel scale of each axis instead
+// (DrawFarPose), so that depth, whose pixel is 10-20 mm at a metre, is
+// ordered as finely as the lateral axes (a pixel there is 1-2 mm).
 struct NearTruthRanking {
   int pairs = 0;
   ProposalSigmas sigmas{0.05, 10.0};
   double weight = 1.0;
+  double sigma_px = 0.0;
 };
+// The farther pose of one pair around `truth`: with ranking.sigma_px > 0,
+//   H_far = Plus_S(H_gt, sigma_px n),  n ~ N(0, I_6),
+// on ScaledSo3R3Manifold with S = diag(pixel_tangent_steps), about sigma_px
+// pixels of motion along each of the Ceres stage's tangent axes; otherwise
+// a draw of MetropolisProposal(ranking.sigmas). Throws posesynth::Error for
+// sigma_px > 0 with a non-positive step.
+Pose DrawFarPose(const NearTruthRanking& ranking, const Pose& truth,
+                 const Vector6d& pixel_tangent_steps, Rng& rng);
 // The batch of L_R's gradient for pairs (near[k], far[k]) of energies
 // e_near[k], e_far[k] before the step.
 LikelihoodGradientBatch MakeNearRankingBatch(const std::vector<Pose>& near,
