@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "posesynth/core/error.h"
+#include "posesynth/core/quantile.h"
 
 namespace posesynth {
 
@@ -59,11 +60,7 @@ std::vector<AblationRow> SummariseAblation(
     row.mean_rotation_error_deg /= row.instances;
     row.mean_translation_error_mm /= row.instances;
     row.mean_energy_evaluations /= row.instances;
-    std::sort(seconds.begin(), seconds.end());
-    const size_t n = seconds.size();
-    row.median_seconds = n % 2 == 1
-                             ? seconds[n / 2]
-                             : 0.5 * (seconds[n / 2 - 1] + seconds[n / 2]);
+    row.median_seconds = Quantile(seconds, 0.5);
     for (const auto& [obj_id, counts] : correct_of_total) {
       row.percent_correct[obj_id] = 100.0 * counts.first / counts.second;
       row.mean_percent_correct += row.percent_correct[obj_id];

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "posesynth/core/error.h"
+#include "posesynth/core/quantile.h"
 
 namespace posesynth {
 
@@ -26,15 +27,6 @@ PathShape DescribePath(const std::vector<double>& energies) {
 }
 
 namespace {
-
-double Quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double position = q * (values.size() - 1);
-  const size_t low = static_cast<size_t>(std::floor(position));
-  const size_t high = std::min(low + 1, values.size() - 1);
-  return values[low] + (position - low) * (values[high] - values[low]);
-}
 
 void AddSearch(ProbeGroupRow::Search& row, const ProbedSearch& search,
                double truth_energy, double estimate_energy,

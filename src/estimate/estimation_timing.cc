@@ -7,20 +7,16 @@
 #include <sstream>
 #include <utility>
 
+#include "posesynth/core/quantile.h"
+
 namespace posesynth {
 namespace {
 
 StageStatistics Statistics(std::vector<double> values) {
   StageStatistics statistics;
   if (values.empty()) return statistics;
-  std::sort(values.begin(), values.end());
-  const auto percentile = [&values](double q) {
-    const size_t index = std::min(
-        values.size() - 1, static_cast<size_t>(q * (values.size() - 1) + 0.5));
-    return values[index];
-  };
-  statistics.median = percentile(0.5);
-  statistics.p90 = percentile(0.9);
+  statistics.median = Quantile(values, 0.5);
+  statistics.p90 = Quantile(values, 0.9);
   for (const double value : values) statistics.total += value;
   return statistics;
 }

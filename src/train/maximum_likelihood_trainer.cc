@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "posesynth/core/error.h"
+#include "posesynth/core/quantile.h"
 #include "posesynth/core/se3.h"
 #include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/eval/pose_errors.h"
@@ -18,12 +19,6 @@ namespace {
 bool SamePose(const Pose& a, const Pose& b) {
   return a.rotation() == b.rotation() &&
          a.translation_mm() == b.translation_mm();
-}
-
-double Median(std::vector<double> values) {
-  const size_t middle = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + middle, values.end());
-  return values[middle];
 }
 
 // Where the chain ran against the truth (TrainingLogRow's chain_* fields).
@@ -37,8 +32,8 @@ void LogChainDistances(const Pose& truth, const Pose& start,
     rotations.push_back(PoseErrors::RotationErrorDeg(sample, truth));
     translations.push_back(PoseErrors::TranslationErrorMm(sample, truth));
   }
-  row.chain_rotation_deg = Median(rotations);
-  row.chain_translation_mm = Median(translations);
+  row.chain_rotation_deg = Quantile(rotations, 0.5);
+  row.chain_translation_mm = Quantile(translations, 0.5);
 }
 
 bool FileExists(const std::string& path) { return std::ifstream(path).good(); }

@@ -41,7 +41,7 @@ TEST(EstimationTimingTest, MediansPercentilesAndTotalsOverTheEstimates) {
   const EstimationTimingSummary summary = SummarizeTiming(ThreeEstimates());
   EXPECT_EQ(summary.estimates, 3);
   EXPECT_DOUBLE_EQ(summary.hypotheses_s.median, 2.0);
-  EXPECT_DOUBLE_EQ(summary.hypotheses_s.p90, 3.0);
+  EXPECT_DOUBLE_EQ(summary.hypotheses_s.p90, 2.8);  // 2 + 0.8 (3 - 2)
   EXPECT_DOUBLE_EQ(summary.hypotheses_s.total, 6.0);
   EXPECT_DOUBLE_EQ(summary.scoring_s.total, 12.0);
   EXPECT_DOUBLE_EQ(summary.refinement_s.median, 6.0);

@@ -9,7 +9,7 @@
 namespace posesynth {
 
 // One per-estimate quantity over a run's estimates: its median and 90th
-// percentile (the nearest-rank value at q*(n-1), rounded) and its total.
+// percentile (Quantile: interpolated between order statistics) and its total.
 struct StageStatistics {
   double median = 0.0;
   double p90 = 0.0;
