@@ -12,6 +12,7 @@
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/core/error.h"
 #include "posesynth/energy/energy_factory.h"
+#include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/pose_estimator.h"
 
 // The flags start from the library's config structs, the one source of the
@@ -127,6 +128,10 @@ DEFINE_double(
     ceres_stencil_step_px,
     posesynth::flag_defaults::kEstimator.refinement.ceres.stencil_step_px,
     "central-difference step, pixels of silhouette motion");
+DEFINE_string(ceres_fixed_axes, "",
+              "tangent axes the Ceres stage leaves at their start, a comma "
+              "list of rx,ry,rz,tx,ty,tz (docs/cnn_energy_probe.md: tz for "
+              "the learned energies)");
 DEFINE_int32(ceres_num_starts,
              posesynth::flag_defaults::kEstimator.refinement.ceres_num_starts,
              "scheme ceres: hypotheses refined");
@@ -211,6 +216,12 @@ inline PoseEstimatorConfig EstimatorConfigFromFlags() {
   config.refinement.ceres.max_energy_evaluations =
       FLAGS_ceres_max_energy_evaluations;
   config.refinement.ceres.stencil_step_px = FLAGS_ceres_stencil_step_px;
+  try {
+    config.refinement.ceres.fixed_axes =
+        ParseTangentAxes(FLAGS_ceres_fixed_axes);
+  } catch (const Error& error) {
+    throw Error(std::string("--ceres_fixed_axes: ") + error.what());
+  }
   config.refinement.ceres_num_starts = FLAGS_ceres_num_starts;
   config.refinement.anneal.num_chains = FLAGS_anneal_num_chains;
   config.refinement.anneal.steps = FLAGS_anneal_steps;

@@ -10,6 +10,7 @@
 #include "posesynth/core/atomic_file.h"
 #include "posesynth/core/comma_list.h"
 #include "posesynth/core/error.h"
+#include "posesynth/estimate/ceres_refinement.h"
 
 namespace posesynth {
 namespace {
@@ -293,6 +294,13 @@ PoseEstimatorConfig ModelBundle::EstimatorConfig() const {
   } catch (const std::exception&) {
     throw Error(root_ + "/" + manifest_.flagfile +
                 ": a setting of the estimator is not a number");
+  }
+  try {
+    config.refinement.ceres.fixed_axes =
+        ParseTangentAxes(Setting("ceres_fixed_axes", ""));
+  } catch (const Error& error) {
+    throw Error(root_ + "/" + manifest_.flagfile +
+                ": --ceres_fixed_axes: " + error.what());
   }
   return config;
 }

@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "posesynth/core/comma_list.h"
 #include "posesynth/core/error.h"
 
 namespace posesynth {
@@ -28,8 +29,7 @@ class BudgetCallback final : public ceres::IterationCallback {
       : function_(function) {}
   ceres::CallbackReturnType operator()(
       const ceres::IterationSummary&) override {
-    return function_.remaining_evaluations() <
-                   StencilEnergyFunction::kGradientEvaluations
+    return function_.remaining_evaluations() < function_.gradient_evaluations()
                ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
                : ceres::SOLVER_CONTINUE;
   }
@@ -43,10 +43,15 @@ class BudgetCallback final : public ceres::IterationCallback {
 void CeresRefinementOptions::Validate() const {
   if (max_iterations < 1)
     throw Error("CeresRefinementOptions: max_iterations must be >= 1");
-  if (max_energy_evaluations < StencilEnergyFunction::kGradientEvaluations) {
-    throw Error(
-        "CeresRefinementOptions: max_energy_evaluations must be >= 13 (one "
-        "pose and its 12-pose stencil)");
+  if (std::all_of(fixed_axes.begin(), fixed_axes.end(),
+                  [](bool fixed) { return fixed; })) {
+    throw Error("CeresRefinementOptions: every tangent axis is fixed");
+  }
+  const int gradient = StencilEnergyFunction::GradientEvaluations(fixed_axes);
+  if (max_energy_evaluations < gradient) {
+    throw Error("CeresRefinementOptions: max_energy_evaluations must be >= " +
+                std::to_string(gradient) + " (one pose and its " +
+                std::to_string(gradient - 1) + "-pose stencil)");
   }
   if (!(stencil_step_px > 0.0) || !std::isfinite(stencil_step_px))
     throw Error("CeresRefinementOptions: stencil_step_px must be > 0");
@@ -54,6 +59,21 @@ void CeresRefinementOptions::Validate() const {
     throw Error("CeresRefinementOptions: lbfgs_rank must be >= 1");
   if (!(function_tolerance >= 0.0))
     throw Error("CeresRefinementOptions: function_tolerance must be >= 0");
+}
+
+TangentAxisMask ParseTangentAxes(const std::string& list) {
+  TangentAxisMask mask{};
+  for (const std::string& name : SplitCommas(list)) {
+    if (name.empty()) continue;
+    const auto axis =
+        std::find(kTangentAxisNames.begin(), kTangentAxisNames.end(), name);
+    if (axis == kTangentAxisNames.end()) {
+      throw Error("tangent axis '" + name +
+                  "' is not one of rx, ry, rz, tx, ty, tz");
+    }
+    mask[axis - kTangentAxisNames.begin()] = true;
+  }
+  return mask;
 }
 
 Vector6d PixelScaleTangentSteps(const Camera& camera, const Pose& pose,
@@ -118,15 +138,24 @@ StencilEnergyFunction::StencilEnergyFunction(const Observation& observation,
                                              Energy& energy,
                                              const Vector6d& tangent_scale,
                                              double stencil_step,
-                                             int max_energy_evaluations)
+                                             int max_energy_evaluations,
+                                             const TangentAxisMask& fixed_axes)
     : observation_(observation),
       energy_(energy),
       manifold_(tangent_scale),
       stencil_step_(stencil_step),
-      max_energy_evaluations_(max_energy_evaluations) {
+      max_energy_evaluations_(max_energy_evaluations),
+      fixed_axes_(fixed_axes),
+      gradient_evaluations_(GradientEvaluations(fixed_axes)) {
   if (!(stencil_step > 0.0))
     throw Error("StencilEnergyFunction: stencil step must be > 0");
   best_.energy = std::numeric_limits<double>::infinity();
+}
+
+int StencilEnergyFunction::GradientEvaluations(
+    const TangentAxisMask& fixed_axes) {
+  return 1 + 2 * static_cast<int>(
+                     std::count(fixed_axes.begin(), fixed_axes.end(), false));
 }
 
 bool StencilEnergyFunction::Evaluate(const double* parameters, double* cost,
@@ -134,15 +163,17 @@ bool StencilEnergyFunction::Evaluate(const double* parameters, double* cost,
   const double norm = Eigen::Map<const Eigen::Vector4d>(parameters).norm();
   max_norm_error_ = std::max(max_norm_error_, std::abs(norm - 1.0));
 
-  const int needed = gradient == nullptr ? 1 : kGradientEvaluations;
+  const int needed = gradient == nullptr ? 1 : gradient_evaluations_;
   if (energy_evaluations_ + needed > max_energy_evaluations_) return false;
 
-  // Pose 0 is x; poses 1 + 2i and 2 + 2i are Plus(x, +h e_i), Plus(x, -h e_i).
+  // Pose 0 is x; then Plus(x, +h e_i), Plus(x, -h e_i) for each free axis
+  // i in order.
   std::vector<Pose> poses;
   poses.reserve(needed);
   poses.push_back(PoseFromParameters(parameters));
   if (gradient != nullptr) {
     for (int i = 0; i < kPoseTangentSize; ++i) {
+      if (fixed_axes_[i]) continue;
       for (const double sign : {1.0, -1.0}) {
         Vector6d u = Vector6d::Zero();
         u[i] = sign * stencil_step_;
@@ -162,9 +193,12 @@ bool StencilEnergyFunction::Evaluate(const double* parameters, double* cost,
   *cost = energies[0];
   if (gradient == nullptr) return true;
 
-  Vector6d tangent_gradient;
+  Vector6d tangent_gradient = Vector6d::Zero();
+  size_t stencil = 1;
   for (int i = 0; i < kPoseTangentSize; ++i) {
-    const double plus = energies[1 + 2 * i], minus = energies[2 + 2 * i];
+    if (fixed_axes_[i]) continue;
+    const double plus = energies[stencil], minus = energies[stencil + 1];
+    stencil += 2;
     if (!std::isfinite(plus) || !std::isfinite(minus)) return false;
     tangent_gradient[i] = (plus - minus) / (2.0 * stencil_step_);
   }
@@ -202,9 +236,9 @@ CeresRefinementResult CeresRefinement::Refine(const Observation& observation,
       *observation.camera, start.pose, observation.model->info.diameter_mm);
 
   // GradientProblem owns the function and the manifold.
-  auto* function = new StencilEnergyFunction(observation, energy, scale,
-                                             options_.stencil_step_px,
-                                             options_.max_energy_evaluations);
+  auto* function = new StencilEnergyFunction(
+      observation, energy, scale, options_.stencil_step_px,
+      options_.max_energy_evaluations, options_.fixed_axes);
   ceres::GradientProblem problem(function, new ScaledSo3R3Manifold(scale));
 
   BudgetCallback callback(*function);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -77,6 +78,9 @@ TEST_F(ModelBundleTest, LoadsFilesSettingsAndManifest) {
   // Left out of the flagfile: the library's default.
   EXPECT_EQ(estimator.refinement.inlier_num_refined,
             PoseEstimatorConfig().refinement.inlier_num_refined);
+  EXPECT_EQ(std::count(estimator.refinement.ceres.fixed_axes.begin(),
+                       estimator.refinement.ceres.fixed_axes.end(), true),
+            0);
   const EnergyFactoryConfig energy = bundle.EnergyConfig();
   EXPECT_DOUBLE_EQ(energy.brachmann.depth_threshold_mm, 33.0);
   EXPECT_EQ(energy.cnn.weights_path, root_ + "/cnn.pscnn");
@@ -130,6 +134,27 @@ TEST_F(ModelBundleTest, NonNumericSettingIsNamed) {
       << "--inlier_max_steps=many\n";
   const ModelBundle bundle = ModelBundle::Load(root_);
   EXPECT_THROW(bundle.EstimatorConfig(), Error);
+}
+
+TEST_F(ModelBundleTest, CeresFixedAxesAreReadAndAnUnknownOneIsNamed) {
+  std::ofstream(root_ + "/bundle.flags", std::ios::app)
+      << "--ceres_fixed_axes=tz\n";
+  const TangentAxisMask tz = {false, false, false, false, false, true};
+  EXPECT_EQ(
+      ModelBundle::Load(root_).EstimatorConfig().refinement.ceres.fixed_axes,
+      tz);
+  std::ofstream(root_ + "/bundle.flags", std::ios::app)
+      << "--ceres_fixed_axes=depth\n";
+  try {
+    ModelBundle::Load(root_).EstimatorConfig();
+    FAIL() << "an unknown axis was accepted";
+  } catch (const Error& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(root_ + "/bundle.flags: --ceres_fixed_axes"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("'depth'"), std::string::npos) << message;
+  }
 }
 
 }  // namespace

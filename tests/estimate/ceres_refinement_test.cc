@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "posesynth/core/error.h"
@@ -251,6 +253,62 @@ TEST_F(CeresRefinementTest, ConvergesToTheMinimumOfASmoothEnergy) {
   }
 }
 
+TEST_F(CeresRefinementTest, AFixedAxisStaysAtTheStartAndTheRestConverge) {
+  // Depth fixed 12 mm off the truth: t_z never moves, and rotation and
+  // lateral position still reach the truth's. On points whose mean is the
+  // origin, E = mean |(R - R*) x|^2 + |t - t*|^2 (the cross term
+  // 2 (t - t*)^T (R - R*) mean(x) vanishes), so with t_z fixed its minimum
+  // is R*, t*_x, t*_y.
+  std::vector<Eigen::Vector3d> centred = points_;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& x : centred) mean += x / centred.size();
+  for (Eigen::Vector3d& x : centred) x -= mean;
+  CeresRefinementOptions options;
+  options.max_iterations = 50;
+  options.max_energy_evaluations = 1000;
+  options.function_tolerance = 1e-12;
+  options.fixed_axes = ParseTangentAxes("tz");
+  ToyEnergy energy(truth_, centred);
+  const Pose start_pose(
+      SO3Exp(Eigen::Vector3d(0.0, 0.06, 0.05)) * truth_.rotation(),
+      truth_.translation_mm() + Eigen::Vector3d(5.0, -4.0, 12.0));
+  const ScoredPose start = Scored(energy, start_pose);
+  const CeresRefinementResult result =
+      CeresRefinement(options).Refine(observation_, energy, start);
+  ASSERT_TRUE(result.improved);
+  EXPECT_EQ(result.pose.pose.translation_mm().z(),
+            start_pose.translation_mm().z());
+  EXPECT_LT(
+      RotationAngleBetween(result.pose.pose.rotation(), truth_.rotation()) *
+          180.0 / kPi,
+      0.05)
+      << result.solver_report;
+  EXPECT_LT((result.pose.pose.translation_mm() - truth_.translation_mm())
+                .head<2>()
+                .norm(),
+            0.1)
+      << result.solver_report;
+  // Every gradient: x and the 10 stencil poses of the five free axes.
+  for (int size : energy.batch_sizes) EXPECT_TRUE(size == 1 || size == 11);
+  EXPECT_NE(std::find(energy.batch_sizes.begin(), energy.batch_sizes.end(), 11),
+            energy.batch_sizes.end());
+}
+
+TEST(CeresRefinementOptionsTest, ParsesTheTangentAxesByName) {
+  const TangentAxisMask none = ParseTangentAxes("");
+  EXPECT_EQ(std::count(none.begin(), none.end(), true), 0);
+  const TangentAxisMask some = ParseTangentAxes("tz,rx");
+  const TangentAxisMask expected = {true, false, false, false, false, true};
+  EXPECT_EQ(some, expected);
+  try {
+    ParseTangentAxes("rx,depth");
+    FAIL() << "an unknown axis was accepted";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("'depth'"), std::string::npos)
+        << error.what();
+  }
+}
+
 TEST_F(CeresRefinementTest, RespectsEvaluationAndIterationBounds) {
   for (const int budget : {13, 40, 100}) {
     ToyEnergy energy(truth_, points_);
@@ -302,6 +360,17 @@ TEST(CeresRefinementOptionsTest, RejectsBadOptions) {
   EXPECT_THROW(CeresRefinement{options}, Error);
   options = CeresRefinementOptions();
   options.max_iterations = 0;
+  EXPECT_THROW(CeresRefinement{options}, Error);
+  // With tz fixed a gradient costs 11 poses; with every axis fixed there is
+  // nothing to refine.
+  options = CeresRefinementOptions();
+  options.fixed_axes = ParseTangentAxes("tz");
+  options.max_energy_evaluations = 11;
+  EXPECT_NO_THROW(CeresRefinement{options});
+  options.max_energy_evaluations = 10;
+  EXPECT_THROW(CeresRefinement{options}, Error);
+  options = CeresRefinementOptions();
+  options.fixed_axes = ParseTangentAxes("rx,ry,rz,tx,ty,tz");
   EXPECT_THROW(CeresRefinement{options}, Error);
 }
 

@@ -336,6 +336,10 @@ TEST_F(EstimateAppTest, BadInputsAreNamedAndExitWithOne) {
                        root + "/models/obj_000001.ply");
        },
        " --objects=1", "<forest>: the forest was not trained for object 1"},
+      {"unknown_ceres_axis", nullptr,
+       " --refinement=inlier+ceres --ceres_fixed_axes=tz,depth",
+       "--ceres_fixed_axes: tangent axis 'depth' is not one of rx, ry, rz, "
+       "tx, ty, tz"},
       {"truncated_cnn_weights",
        [&](const std::string& root, const std::string&) {
          std::ofstream(root + "/weights.pscnn") << "PSCNNWTS";

@@ -3,6 +3,7 @@
 #include <ceres/first_order_function.h>
 #include <ceres/manifold.h>
 
+#include <array>
 #include <string>
 
 #include "posesynth/core/camera.h"
@@ -66,14 +67,32 @@ namespace posesynth {
 // for another gradient. It remembers the lowest-energy pose it scored
 // (iterate, line-search trial or stencil pose); that pose is the result, and
 // the start is kept unless it is strictly lower.
+//
+// Fixed axes. An axis in fixed_axes is not refined: its stencil pair is not
+// scored and g_i = 0, so every L-BFGS direction (a combination of gradients
+// and past steps) has no component along it. A fixed translation axis keeps
+// its start value exactly (tz: t_z); a fixed rotation axis up to the
+// composition of successive rotations about the others. For an energy
+// whose minimum is measured off the truth along an axis
+// (docs/cnn_energy_probe.md: the learned energies' lies behind it in depth).
+// The tangent axes: rotation about the camera's x, y, z, then translation
+// along them.
+constexpr std::array<const char*, kPoseTangentSize> kTangentAxisNames = {
+    "rx", "ry", "rz", "tx", "ty", "tz"};
+using TangentAxisMask = std::array<bool, kPoseTangentSize>;
+// The mask of a comma-separated list of kTangentAxisNames ("" none). Throws
+// posesynth::Error naming an unknown axis.
+TangentAxisMask ParseTangentAxes(const std::string& list);
+
 struct CeresRefinementOptions {
   int max_iterations = 10;           // L-BFGS iterations
   int max_energy_evaluations = 200;  // poses scored, stencil included
   double stencil_step_px = 1.0;      // h above, in pixels of motion
   int lbfgs_rank = 6;
   double function_tolerance = 1e-6;  // Ceres: |dE| / |E|
+  TangentAxisMask fixed_axes{};      // none: all six refined
 
-  // Throws posesynth::Error naming the bad option.
+  // Throws posesynth::Error naming the bad option (also: every axis fixed).
   void Validate() const;
 };
 
@@ -111,13 +130,17 @@ class StencilEnergyFunction final : public ceres::FirstOrderFunction {
  public:
   StencilEnergyFunction(const Observation& observation, Energy& energy,
                         const Vector6d& tangent_scale, double stencil_step,
-                        int max_energy_evaluations);
+                        int max_energy_evaluations,
+                        const TangentAxisMask& fixed_axes = {});
 
   bool Evaluate(const double* parameters, double* cost,
                 double* gradient) const override;
   int NumParameters() const override { return kPoseParameterSize; }
 
-  static constexpr int kGradientEvaluations = 1 + 2 * kPoseTangentSize;
+  // Poses one gradient scores: x and two per free axis (13 with none
+  // fixed).
+  static int GradientEvaluations(const TangentAxisMask& fixed_axes);
+  int gradient_evaluations() const { return gradient_evaluations_; }
 
   int energy_evaluations() const { return energy_evaluations_; }
   int remaining_evaluations() const {
@@ -134,6 +157,8 @@ class StencilEnergyFunction final : public ceres::FirstOrderFunction {
   ScaledSo3R3Manifold manifold_;
   double stencil_step_;
   int max_energy_evaluations_;
+  TangentAxisMask fixed_axes_;
+  int gradient_evaluations_;
   mutable int energy_evaluations_ = 0;
   mutable ScoredPose best_;
   mutable double max_norm_error_ = 0.0;

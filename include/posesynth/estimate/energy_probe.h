@@ -1,6 +1,5 @@
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -8,6 +7,7 @@
 #include "posesynth/core/camera.h"
 #include "posesynth/core/pose.h"
 #include "posesynth/energy/energy.h"
+#include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/pose_estimator.h"
 #include "posesynth/eval/pose_errors.h"
 
@@ -32,14 +32,11 @@ namespace posesynth {
 // translation). Throws posesynth::Error for n < 2.
 std::vector<Pose> PathPoses(const Pose& from, const Pose& to, int num_points);
 
-// The six tangent axes of CeresRefinement (rotation about the camera's x, y,
-// z, then translation along them), each scaled so that a unit moves the
-// silhouette by about one pixel (PixelScaleTangentSteps). Axis-major: the
-// pose at axis a and offset k (in px of motion) is
+// The six tangent axes of CeresRefinement (kTangentAxisNames), each scaled so
+// that a unit moves the silhouette by about one pixel (PixelScaleTangentSteps).
+// Axis-major: the pose at axis a and offset k (in px of motion) is
 //   Plus(center, offsets_px[k] s_a e_a)   (ScaledSo3R3Manifold),
 // at index a * offsets_px.size() + k.
-constexpr std::array<const char*, 6> kTangentAxisNames = {"rx", "ry", "rz",
-                                                          "tx", "ty", "tz"};
 std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
                                    double diameter_mm,
                                    const std::vector<double>& offsets_px);
