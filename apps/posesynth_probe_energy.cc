@@ -4,14 +4,16 @@
 // each wrong estimate: the truth's energy against the estimate's, the truth's
 // rank among the refined candidates, whether a correct hypothesis was there,
 // and both energies along the path from the truth to the estimate; around
-// the truth, both energies along the Ceres stage's six tangent axes.
+// the truth, both energies along the Ceres stage's six tangent axes, and
+// (--probe_depth_shift_px) with the observed depth moved towards and away
+// from the camera.
 //
 //   posesynth_probe_energy --flagfile=configs/paper.flags --dataset=H
 //       --split=test --forest=f.bin --energy=cnn --cnn_weights=w.pscnn
 //       --probe_output=/tmp/probe   (one line)
 // prints the tables (also in /tmp/probe.txt) and writes
-// /tmp/probe_{instances,paths,profiles}.csv, /tmp/probe_profiles.png and
-// /tmp/probe_paths.png.
+// /tmp/probe_{instances,paths,profiles}.csv, /tmp/probe_profiles.png,
+// /tmp/probe_paths.png and, with depth shifts, /tmp/probe_depth_shifts.csv.
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -49,6 +51,9 @@ DEFINE_int32(probe_path_points, 11, "poses on each path truth -> estimate");
 DEFINE_int32(probe_profile_px, 10,
              "profiles around the truth at -N..N px of motion per axis "
              "(0: none)");
+DEFINE_int32(probe_depth_shift_px, 0,
+             "the truth's energies with the observed depth moved by -N..N "
+             "depth pixels (0: none)");
 DEFINE_double(probe_occlusion_split, 0.2,
               "the occlusion that splits the table's groups");
 DEFINE_string(probe_output, "",
@@ -79,6 +84,8 @@ int Run() {
     throw Error("--probe_path_points must be >= 2");
   if (FLAGS_probe_profile_px < 0)
     throw Error("--probe_profile_px must be >= 0");
+  if (FLAGS_probe_depth_shift_px < 0)
+    throw Error("--probe_depth_shift_px must be >= 0");
   if (!(FLAGS_probe_occlusion_split > 0.0 && FLAGS_probe_occlusion_split < 1.0))
     throw Error("--probe_occlusion_split must be in (0, 1)");
   RasterizeOnTheDrawingThread();
@@ -91,6 +98,9 @@ int Run() {
     for (int k = -FLAGS_probe_profile_px; k <= FLAGS_probe_profile_px; ++k)
       options.profile_offsets_px.push_back(k);
   }
+  for (int k = -FLAGS_probe_depth_shift_px;
+       FLAGS_probe_depth_shift_px > 0 && k <= FLAGS_probe_depth_shift_px; ++k)
+    options.depth_shifts_px.push_back(k);
 
   LOG(INFO) << "posesynth_probe_energy: seed " << FLAGS_seed << ", E_a "
             << FLAGS_energy << ", E_b " << FLAGS_probe_reference_energy << "\n"
@@ -155,7 +165,13 @@ int Run() {
       (options.profile_offsets_px.empty()
            ? std::string()
            : ProbeProfileTable(all, options.profile_offsets_px, FLAGS_energy,
-                               FLAGS_probe_reference_energy));
+                               FLAGS_probe_reference_energy)) +
+      (options.depth_shifts_px.empty()
+           ? std::string()
+           : "\n" + ProbeDepthShiftTable(all, options.depth_shifts_px,
+                                         options.profile_offsets_px,
+                                         FLAGS_energy,
+                                         FLAGS_probe_reference_energy));
   std::printf("\n%zu instances, %zu frames, seed %llu\n%s", all.size(),
               frames.size(), static_cast<unsigned long long>(FLAGS_seed),
               table.c_str());
@@ -174,6 +190,10 @@ int Run() {
           out + "_profiles.png",
           DrawProbeProfiles(all, options.profile_offsets_px, FLAGS_energy,
                             FLAGS_probe_reference_energy));
+    }
+    if (!options.depth_shifts_px.empty()) {
+      WriteFileAtomically(out + "_depth_shifts.csv",
+                          ProbeDepthShiftsCsv(all, options.depth_shifts_px));
     }
     LOG(INFO) << "wrote " << out << ".txt, " << out << "_instances.csv, " << out
               << "_paths.csv, " << out << "_paths.png"

@@ -46,6 +46,15 @@ std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
   return poses;
 }
 
+cv::Mat ShiftedDepth(const cv::Mat& depth_mm, double offset_mm) {
+  if (depth_mm.type() != CV_32FC1) {
+    throw Error("ShiftedDepth: depth must be CV_32FC1");
+  }
+  cv::Mat shifted = depth_mm.clone();
+  cv::add(shifted, cv::Scalar(offset_mm), shifted, depth_mm > 0.0f);
+  return shifted;
+}
+
 int CountBelow(double value, const std::vector<double>& energies) {
   return static_cast<int>(std::count_if(energies.begin(), energies.end(),
                                         [&](double e) { return e < value; }));
@@ -163,6 +172,18 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
     record.profile_energy_a = energy_a.EvaluateBatch(observation, profile);
     record.profile_energy_b = energy_b.EvaluateBatch(observation, profile);
   }
+  if (!options.depth_shifts_px.empty()) {
+    const double step_mm = PixelScaleTangentSteps(
+        *observation.camera, truth, observation.model->info.diameter_mm)[5];
+    for (const double shift_px : options.depth_shifts_px) {
+      const cv::Mat depth =
+          ShiftedDepth(*observation.depth_mm, shift_px * step_mm);
+      Observation shifted = observation;
+      shifted.depth_mm = &depth;
+      record.depth_shift_energy_a.push_back(energy_a.Evaluate(shifted, truth));
+      record.depth_shift_energy_b.push_back(energy_b.Evaluate(shifted, truth));
+    }
+  }
   return record;
 }
 
@@ -245,6 +266,22 @@ std::string ProbeProfilesCsv(const std::vector<EnergyProbeRecord>& records,
             << ',' << Number(r.profile_energy_a[axis * n + k]) << ','
             << Number(r.profile_energy_b[axis * n + k]) << '\n';
       }
+    }
+  }
+  return out.str();
+}
+
+std::string ProbeDepthShiftsCsv(const std::vector<EnergyProbeRecord>& records,
+                                const std::vector<double>& shifts_px) {
+  std::ostringstream out;
+  out << "scene_id,im_id,gt_index,obj_id,shift_px,energy_a,energy_b\n";
+  for (const EnergyProbeRecord& r : records) {
+    if (r.depth_shift_energy_a.size() != shifts_px.size()) continue;
+    for (size_t k = 0; k < shifts_px.size(); ++k) {
+      InstanceKey(out, r);
+      out << ',' << Number(shifts_px[k]) << ','
+          << Number(r.depth_shift_energy_a[k]) << ','
+          << Number(r.depth_shift_energy_b[k]) << '\n';
     }
   }
   return out.str();

@@ -214,6 +214,67 @@ std::string ProbeProfileTable(const std::vector<EnergyProbeRecord>& records,
   return out.str();
 }
 
+std::string ProbeDepthShiftTable(const std::vector<EnergyProbeRecord>& records,
+                                 const std::vector<double>& shifts_px,
+                                 const std::vector<double>& profile_offsets_px,
+                                 const std::string& name_a,
+                                 const std::string& name_b) {
+  const auto index = [](const std::vector<double>& values, double value) {
+    const auto at = std::find(values.begin(), values.end(), value);
+    return at == values.end() ? -1 : static_cast<int>(at - values.begin());
+  };
+  const size_t n = profile_offsets_px.size();
+  std::vector<double> ks;
+  for (const double k : shifts_px) {
+    if (k > 0.0 && index(shifts_px, -k) >= 0) ks.push_back(k);
+  }
+  int count = 0;
+  for (const EnergyProbeRecord& r : records)
+    count += r.depth_shift_energy_a.size() == shifts_px.size();
+  std::ostringstream out;
+  out << "depth at the truth, " << count
+      << " instances: median E(observed k px behind) - E(k px in front) "
+         "(shift), and E(pose k px in front) - E(k px behind) (tz profile)\n";
+  char line[256];
+  std::snprintf(line, sizeof(line), "%-16s", "energy");
+  out << line;
+  for (const double k : ks) {
+    std::snprintf(line, sizeof(line), " | k=%-4g shift   pose", k);
+    out << line;
+  }
+  out << '\n';
+  for (int e = 0; e < 2; ++e) {
+    std::snprintf(line, sizeof(line), "%-16s",
+                  (e == 0 ? name_a : name_b).substr(0, 16).c_str());
+    out << line;
+    for (const double k : ks) {
+      const int plus = index(shifts_px, k), minus = index(shifts_px, -k);
+      const int front = index(profile_offsets_px, -k);
+      const int behind = index(profile_offsets_px, k);
+      std::vector<double> shift, pose;
+      for (const EnergyProbeRecord& r : records) {
+        const std::vector<double>& shifted =
+            e == 0 ? r.depth_shift_energy_a : r.depth_shift_energy_b;
+        if (shifted.size() == shifts_px.size())
+          shift.push_back(shifted[plus] - shifted[minus]);
+        if (front >= 0 && behind >= 0 && HasProfiles(r, n)) {
+          const std::vector<double> tz = AxisProfile(r, e, 5, n);
+          pose.push_back(tz[front] - tz[behind]);
+        }
+      }
+      char pose_text[32] = "-";
+      if (!pose.empty())
+        std::snprintf(pose_text, sizeof(pose_text), "%.3f",
+                      Quantile(pose, 0.5));
+      std::snprintf(line, sizeof(line), " | %11.3f %6s", Quantile(shift, 0.5),
+                    pose_text);
+      out << line;
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
 namespace {
 
 const cv::Scalar kBlack(0, 0, 0);

@@ -128,6 +128,32 @@ TEST(ProbeProfileTableTest, MedianOffsetOfTheLowestSample) {
       << table;
 }
 
+TEST(ProbeDepthShiftTableTest, MediansOfBehindMinusInFront) {
+  // Shifts -1, 0, 1 and tz profiles at -1, 0, 1: per instance E(+1) - E(-1)
+  // of the shifts and E(tz -1) - E(tz +1) of the profile.
+  const std::vector<double> shifts = {-1, 0, 1}, offsets = {-1, 0, 1};
+  auto record = [](double shift_asymmetry, double pose_asymmetry) {
+    EnergyProbeRecord r;
+    r.depth_shift_energy_a = {0.0, 0.0, shift_asymmetry};
+    r.depth_shift_energy_b = {shift_asymmetry, 0.0, 0.0};
+    r.profile_energy_a.assign(18, 0.0);
+    r.profile_energy_b.assign(18, 0.0);
+    r.profile_energy_a[15] = pose_asymmetry;  // tz at -1
+    return r;
+  };
+  const std::string table = ProbeDepthShiftTable(
+      {record(1.0, 4.0), record(2.0, 5.0), record(9.0, 6.0)}, shifts, offsets,
+      "f", "E_B");
+  EXPECT_NE(table.find("3 instances"), std::string::npos) << table;
+  EXPECT_NE(table.find("k=1"), std::string::npos) << table;
+  EXPECT_NE(table.find("f                |       2.000  5.000"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("E_B              |      -2.000  0.000"),
+            std::string::npos)
+      << table;
+}
+
 TEST(DrawProbeTest, DrawsCurvesOnWhite) {
   const std::vector<double> offsets = {-1, 0, 1};
   EnergyProbeRecord record;

@@ -103,6 +103,22 @@ TEST(DescribeProfileTest, FindsTheLowestSampleAndInteriorMinima) {
   EXPECT_THROW(DescribeProfile(offsets, {1, 2}), Error);
 }
 
+TEST(ShiftedDepthTest, MovesMeasuredPixelsAndKeepsTheUnmeasured) {
+  cv::Mat depth(2, 2, CV_32FC1);
+  depth.at<float>(0, 0) = 800.0f;
+  depth.at<float>(0, 1) = 0.0f;
+  depth.at<float>(1, 0) = 1200.5f;
+  depth.at<float>(1, 1) = 0.0f;
+  const cv::Mat behind = ShiftedDepth(depth, 12.5);
+  EXPECT_EQ(behind.at<float>(0, 0), 812.5f);
+  EXPECT_EQ(behind.at<float>(0, 1), 0.0f);
+  EXPECT_EQ(behind.at<float>(1, 0), 1213.0f);
+  EXPECT_EQ(behind.at<float>(1, 1), 0.0f);
+  EXPECT_EQ(ShiftedDepth(depth, -100.0).at<float>(0, 0), 700.0f);
+  EXPECT_EQ(depth.at<float>(0, 0), 800.0f);  // the input is left alone
+  EXPECT_THROW(ShiftedDepth(cv::Mat(2, 2, CV_16UC1), 1.0), Error);
+}
+
 class ProbeInstanceTest : public ::testing::Test {
  protected:
   ProbeInstanceTest() : brachmann_(BrachmannEnergyConfig()) {
@@ -129,6 +145,7 @@ TEST_F(ProbeInstanceTest, TheTruthsOwnErrorRanksTheTruthFirst) {
   EnergyProbeOptions options;
   options.path_points = 6;
   options.profile_offsets_px = {-2, -1, 0, 1, 2};
+  options.depth_shifts_px = {-3, 0, 3};
   const EnergyProbeRecord record =
       ProbeInstance(by_oracle, by_brachmann, frame_.observation(), frame_.truth,
                     errors, options, 7, AblationInstanceKey(1, 2, 0));
@@ -170,6 +187,14 @@ TEST_F(ProbeInstanceTest, TheTruthsOwnErrorRanksTheTruthFirst) {
     EXPECT_GT(record.profile_energy_a[axis * 5 + 0], 0.0);
     EXPECT_GT(record.profile_energy_a[axis * 5 + 4], 0.0);
   }
+  // Depth shifts at the truth: the truth's own error ignores the depth;
+  // Brachmann's energy is the truth's at shift 0 and rises either way.
+  ASSERT_EQ(record.depth_shift_energy_a.size(), 3u);
+  ASSERT_EQ(record.depth_shift_energy_b.size(), 3u);
+  for (const double e : record.depth_shift_energy_a) EXPECT_EQ(e, 0.0);
+  EXPECT_DOUBLE_EQ(record.depth_shift_energy_b[1], record.truth_energy_b);
+  EXPECT_GT(record.depth_shift_energy_b[0], record.truth_energy_b);
+  EXPECT_GT(record.depth_shift_energy_b[2], record.truth_energy_b);
 }
 
 TEST_F(ProbeInstanceTest, RefusesAnEstimatorWithASeparateSearchEnergy) {
@@ -204,6 +229,11 @@ TEST(ProbeCsvTest, OneRowPerInstancePathPointAndProfileSample) {
   const std::string profiles = ProbeProfilesCsv({record}, {-1, 1});
   EXPECT_EQ(lines(profiles), 1 + 12);
   EXPECT_NE(profiles.find("3,4,0,8,tz,1,1,2"), std::string::npos) << profiles;
+  record.depth_shift_energy_a = {5, 6};
+  record.depth_shift_energy_b = {7, 8};
+  const std::string shifts = ProbeDepthShiftsCsv({record}, {-2, 2});
+  EXPECT_EQ(lines(shifts), 1 + 2);
+  EXPECT_NE(shifts.find("3,4,0,8,2,6,8"), std::string::npos) << shifts;
 }
 
 }  // namespace

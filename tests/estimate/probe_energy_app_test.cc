@@ -62,7 +62,8 @@ class ProbeEnergyAppTest : public ::testing::Test {
     return "--dataset=" + *data_ + "/dataset --forest=" + *data_ +
            "/forest.bin --energy=oracle --probe_reference_energy=brachmann"
            " --num_hypotheses=32 --inlier_num_refined=4 --threads=2"
-           " --seed=7 --probe_path_points=5 --probe_profile_px=3";
+           " --seed=7 --probe_path_points=5 --probe_profile_px=3"
+           " --probe_depth_shift_px=2";
   }
 
   static inline std::string* data_ = new std::string();
@@ -81,6 +82,8 @@ TEST_F(ProbeEnergyAppTest, WritesEveryOutputAndRanksTheTruthFirstByItsError) {
   EXPECT_NE(ReadText(log).find("a = oracle, b = brachmann"), std::string::npos)
       << ReadText(log);
   EXPECT_NE(ReadText(output + ".txt").find("around the truth, 2 instances"),
+            std::string::npos);
+  EXPECT_NE(ReadText(output + ".txt").find("depth at the truth, 2 instances"),
             std::string::npos);
 
   const auto rows = ReadCsv(output + "_instances.csv");
@@ -106,6 +109,11 @@ TEST_F(ProbeEnergyAppTest, WritesEveryOutputAndRanksTheTruthFirstByItsError) {
   }
   // Six axes of 7 offsets per instance.
   EXPECT_EQ(ReadCsv(output + "_profiles.csv").size(), 2u * 6 * 7);
+  // Depth shifts of -2..2 depth pixels; the truth's own error ignores them.
+  const auto shifts = ReadCsv(output + "_depth_shifts.csv");
+  EXPECT_EQ(shifts.size(), 2u * 5);
+  for (const auto& shift : shifts)
+    EXPECT_EQ(std::stod(shift.at("energy_a")), 0.0);
   for (const char* png : {"_profiles.png", "_paths.png"}) {
     EXPECT_GT(fs::file_size(output + png), 1000u) << png;
   }
@@ -121,6 +129,11 @@ TEST_F(ProbeEnergyAppTest, BadFlagsAreNamedAndExitWithOne) {
       testing::RunProgram(kApp, Flags() + " --search_energy=brachmann", log),
       1);
   EXPECT_NE(ReadText(log).find("--search_energy"), std::string::npos)
+      << ReadText(log);
+  EXPECT_EQ(
+      testing::RunProgram(kApp, Flags() + " --probe_depth_shift_px=-1", log),
+      1);
+  EXPECT_NE(ReadText(log).find("--probe_depth_shift_px"), std::string::npos)
       << ReadText(log);
 }
 

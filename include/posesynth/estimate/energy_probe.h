@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,15 @@ std::vector<Pose> PathPoses(const Pose& from, const Pose& to, int num_points);
 std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
                                    double diameter_mm,
                                    const std::vector<double>& offsets_px);
+
+// The observed depth moved by offset_mm along the viewing rays: every
+// measured pixel (d > 0) becomes d + offset_mm, pixels without depth stay 0.
+// At the truth, E with the depth moved by +k depth pixels (k s_tz,
+// PixelScaleTangentSteps) sees in its depth channels what the tz profile
+// sees at -k (both are relative to the pose's t_z), with the window, the
+// silhouette and the forest's prediction left at the truth's: the two
+// differ only by what the pose's move does to those.
+cv::Mat ShiftedDepth(const cv::Mat& depth_mm, double offset_mm);
 
 // How many of `energies` are strictly below `value`: the rank of an energy
 // `value` among them (0 = lowest).
@@ -82,11 +92,15 @@ struct EnergyProbeRecord {
   ProbedSearch a, b;  // the search by E_a, by E_b
   // E_a and E_b at AxisProfilePoses(truth, profile_offsets_px).
   std::vector<double> profile_energy_a, profile_energy_b;
+  // E_a and E_b at the truth on ShiftedDepth(depth, k s_tz) for each k of
+  // depth_shifts_px.
+  std::vector<double> depth_shift_energy_a, depth_shift_energy_b;
 };
 
 struct EnergyProbeOptions {
   int path_points = 11;                    // t = 0, 0.1, ..., 1
   std::vector<double> profile_offsets_px;  // empty: no profiles
+  std::vector<double> depth_shifts_px;     // empty: no depth shifts
 };
 
 // Probes one instance. The two estimators share the hypothesis stage's
@@ -109,5 +123,8 @@ std::string ProbeInstancesCsv(const std::vector<EnergyProbeRecord>& records);
 std::string ProbePathsCsv(const std::vector<EnergyProbeRecord>& records);
 std::string ProbeProfilesCsv(const std::vector<EnergyProbeRecord>& records,
                              const std::vector<double>& offsets_px);
+// One row per depth shift (probe_depth_shifts.csv: shift_px, E_a, E_b).
+std::string ProbeDepthShiftsCsv(const std::vector<EnergyProbeRecord>& records,
+                                const std::vector<double>& shifts_px);
 
 }  // namespace posesynth

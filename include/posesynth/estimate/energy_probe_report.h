@@ -60,6 +60,19 @@ std::string ProbeProfileTable(const std::vector<EnergyProbeRecord>& records,
                               const std::string& name_a,
                               const std::string& name_b);
 
+// Depth asymmetry at the truth, per energy and k > 0 of the shifts whose -k
+// is a shift too: the median over instances of E(depth + k) - E(depth - k)
+// (the observed surface k depth pixels behind the rendered one minus k in
+// front, ShiftedDepth), and beside it, where the profiles hold tz at -k and
+// +k, the median of E(tz - k) - E(tz + k) (the pose k pixels in front minus
+// behind: the same depth channels, with the window and silhouette moved).
+// Positive: the energy penalises an observation behind the model more.
+std::string ProbeDepthShiftTable(const std::vector<EnergyProbeRecord>& records,
+                                 const std::vector<double>& shifts_px,
+                                 const std::vector<double>& profile_offsets_px,
+                                 const std::string& name_a,
+                                 const std::string& name_b);
+
 // The profiles as one panel per tangent axis: for each energy the median
 // over instances of its profile normalised to [0, 1] (E - min) / (max - min)
 // per instance, with the 25th and 75th percentiles. CV_8UC3 BGR on white.
