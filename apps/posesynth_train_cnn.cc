@@ -144,6 +144,17 @@ DEFINE_double(cnn_near_sigma_px,
               "with --cnn_near_pairs: draw the farther pose at this many "
               "pixels of motion per tangent axis instead (0: the two sigmas "
               "above)");
+DEFINE_int32(cnn_depth_pairs,
+             posesynth::flag_defaults::kTrainer.depth_ranking.pairs,
+             "observations moved along the viewing rays per step against "
+             "which the truth must score lower (posesynth's, "
+             "docs/cnn_energy_probe.md); 0: none");
+DEFINE_double(cnn_depth_max_shift_px,
+              posesynth::flag_defaults::kTrainer.depth_ranking.max_shift_px,
+              "with --cnn_depth_pairs: the largest shift, in depth pixels");
+DEFINE_double(cnn_depth_weight,
+              posesynth::flag_defaults::kTrainer.depth_ranking.weight,
+              "with --cnn_depth_pairs: the term's weight");
 DEFINE_double(cnn_near_weight,
               posesynth::flag_defaults::kTrainer.near_ranking.weight,
               "with --cnn_near_pairs: the ranking term's weight");
@@ -290,6 +301,9 @@ int Run() {
                                 FLAGS_cnn_near_sigma_translation_mm};
   config.near_ranking.weight = FLAGS_cnn_near_weight;
   config.near_ranking.sigma_px = FLAGS_cnn_near_sigma_px;
+  config.depth_ranking.pairs = FLAGS_cnn_depth_pairs;
+  config.depth_ranking.max_shift_px = FLAGS_cnn_depth_max_shift_px;
+  config.depth_ranking.weight = FLAGS_cnn_depth_weight;
   config.truth_spread.sigmas = {FLAGS_cnn_truth_spread_rotation_rad,
                                 FLAGS_cnn_truth_spread_translation_mm};
   config.num_steps = FLAGS_cnn_steps;

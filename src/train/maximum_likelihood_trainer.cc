@@ -157,6 +157,22 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
       }
     }
   }
+  if (config.depth_ranking.pairs < 0 || !(config.depth_ranking.weight >= 0.0) ||
+      !(config.depth_ranking.max_shift_px > 0.0)) {
+    throw Error(
+        "MaximumLikelihoodTrainer: depth_ranking needs pairs >= 0, a weight "
+        ">= 0 and max_shift_px > 0");
+  }
+  if (config.depth_ranking.pairs > 0) {
+    for (const TrainingExample& example : examples_) {
+      if (!example.make_shifted_input ||
+          !(example.pixel_tangent_steps[5] > 0.0)) {
+        throw Error(
+            "MaximumLikelihoodTrainer: depth_ranking needs every example's "
+            "make_shifted_input and pixel_tangent_steps");
+      }
+    }
+  }
   if (config.truth_spread.count < 1) {
     throw Error("MaximumLikelihoodTrainer: truth_spread.count must be >= 1");
   }
@@ -289,6 +305,7 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   network_.ZeroGradient();
   const std::vector<double> energies =
       network_.AccumulateGradient(input, batch.weights, &row.saturated_share);
+  if (config_.depth_ranking.pairs > 0) AddDepthRanking(training, rng);
   row.gradient_norm = network_.GradientNorms();
   row.learning_rate = config_.schedule.Rate(step);
   row.step_norm = config_.step_rule == StepRule::kSgd
@@ -303,6 +320,32 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   row.acceptance_rate = chain.kept_acceptance_rate();
   LogChainDistances(training.ground_truth, start.pose, chain.samples, row);
   return row;
+}
+
+void MaximumLikelihoodTrainer::AddDepthRanking(const TrainingExample& training,
+                                               Rng& rng) {
+  const DepthShiftRanking& ranking = config_.depth_ranking;
+  const std::vector<Pose> truth = {training.ground_truth};
+  // Image 0: the truth on its own depth; image 1 + j: on the j-th shift.
+  const CnnInput own = training.make_input(truth);
+  CnnInput input(1 + ranking.pairs, own.channels, own.size_px);
+  std::copy(own.values.begin(), own.values.end(), input.Image(0));
+  for (int j = 0; j < ranking.pairs; ++j) {
+    const double sign = rng.Uniform() < 0.5 ? -1.0 : 1.0;
+    const double shift_px = sign * ranking.max_shift_px * (1.0 - rng.Uniform());
+    const CnnInput shifted = training.make_shifted_input(
+        truth, shift_px * training.pixel_tangent_steps[5]);
+    std::copy(shifted.values.begin(), shifted.values.end(), input.Image(1 + j));
+  }
+  const std::vector<double> f = network_.Forward(input);
+  std::vector<double> weights(input.batch, 0.0);
+  const double per_pair = ranking.weight / ranking.pairs;
+  for (int j = 0; j < ranking.pairs; ++j) {
+    const double s = 1.0 / (1.0 + std::exp(f[1 + j] - f[0]));
+    weights[0] += per_pair * s;
+    weights[1 + j] = -per_pair * s;
+  }
+  network_.AccumulateGradient(input, weights);
 }
 
 TrainingState MaximumLikelihoodTrainer::Run(

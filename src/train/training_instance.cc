@@ -7,6 +7,7 @@
 #include "posesynth/core/progress_bar.h"
 #include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/dataset_runner.h"
+#include "posesynth/estimate/energy_probe.h"
 #include "posesynth/train/prediction_memory.h"
 
 namespace posesynth {
@@ -91,6 +92,14 @@ std::vector<TrainingExample> MakeTrainingExamples(
     example.make_input = [&energy, &instance](const std::vector<Pose>& poses) {
       return energy.MakeInput(instance.observation, poses);
     };
+    example.make_shifted_input =
+        [&energy, &instance](const std::vector<Pose>& poses, double shift_mm) {
+          const cv::Mat depth =
+              ShiftedDepth(*instance.observation.depth_mm, shift_mm);
+          Observation shifted = instance.observation;
+          shifted.depth_mm = &depth;
+          return energy.MakeInput(shifted, poses);
+        };
     if (residual) {
       example.fixed_energy = [&energy,
                               &instance](const std::vector<Pose>& poses) {

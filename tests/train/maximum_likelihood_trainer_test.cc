@@ -464,6 +464,84 @@ TEST_F(MaximumLikelihoodTrainerTest, PixelRankingNeedsEachExamplesSteps) {
   EXPECT_THROW(make(), Error);
 }
 
+// The toy examples with an observation that can be moved along the rays:
+// the toy's depth channel (2) offset by shift_mm / 10, as a pose's depth
+// offset is.
+std::vector<TrainingExample> ShiftableToyExamples(int count, uint64_t seed) {
+  std::vector<TrainingExample> examples = ToyExamples(count, seed);
+  for (TrainingExample& example : examples) {
+    example.pixel_tangent_steps << 0.01, 0.01, 0.01, 2.0, 2.0, 10.0;
+    example.make_shifted_input = [make = example.make_input](
+                                     const std::vector<Pose>& poses,
+                                     double shift_mm) {
+      CnnInput input = make(poses);
+      for (int k = 0; k < input.batch; ++k)
+        for (int r = 0; r < kSize; ++r)
+          for (int c = 0; c < kSize; ++c)
+            input.at(k, 2, r, c) += static_cast<float>(shift_mm / 10.0);
+      return input;
+    };
+  }
+  return examples;
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, DepthRankingRaisesTheShiftedTruth) {
+  // The same steps with and without L_D: with it, the truth scores higher
+  // on its observation moved 20-30 mm either way, relative to its own.
+  const std::vector<TrainingExample> examples = ShiftableToyExamples(3, 31);
+  auto margin = [&](const EnergyNetwork& network) {
+    double sum = 0.0;
+    for (const TrainingExample& example : examples) {
+      const std::vector<Pose> truth = {example.ground_truth};
+      const double own = network.Forward(example.make_input(truth))[0];
+      for (const double shift_mm : {-30.0, -20.0, 20.0, 30.0}) {
+        sum += network.Forward(example.make_shifted_input(truth, shift_mm))[0] -
+               own;
+      }
+    }
+    return sum / (4.0 * examples.size());
+  };
+  auto trained = [&](int pairs) {
+    TrainerConfig config = ToyConfig("", 12);
+    config.depth_ranking.pairs = pairs;
+    config.depth_ranking.weight = 20.0;
+    config.step_rule = StepRule::kLayerNormalized;
+    Rng init(8);
+    EnergyNetwork network(TinyArchitecture(), init);
+    network.ScaleOutputLayer(10.0);
+    MaximumLikelihoodTrainer trainer(
+        config, network, examples,
+        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
+        [] { return Validation{}; });
+    trainer.Run(4);
+    return margin(network);
+  };
+  const double without = trained(0), with = trained(4);
+  std::printf("E(truth | shifted) - E(truth): %.4f without L_D, %.4f with\n",
+              without, with);
+  EXPECT_GT(with, without + 1e-3);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, DepthRankingNeedsShiftableExamples) {
+  std::vector<TrainingExample> examples = ToyExamples(2, 23);
+  TrainerConfig config = ToyConfig("", 1);
+  config.depth_ranking.pairs = 2;
+  Rng init(2);
+  EnergyNetwork network(TinyArchitecture(), init);
+  auto make = [&] {
+    MaximumLikelihoodTrainer trainer(
+        config, network, examples,
+        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
+        [] { return Validation{}; });
+    return trainer.Run(3).log.size();
+  };
+  EXPECT_THROW(make(), Error);
+  examples = ShiftableToyExamples(2, 23);
+  EXPECT_EQ(make(), 1u);
+  config.depth_ranking.max_shift_px = 0.0;
+  EXPECT_THROW(make(), Error);
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, RankingStepsOrderPosesNearTheTruth) {
   // Steps on L_R alone order (nearer, farther) pairs around the truth that
   // the steps never saw: the mean of E(far) - E(near) over fresh pairs rises,

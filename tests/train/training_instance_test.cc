@@ -9,6 +9,7 @@
 #include "posesynth/core/error.h"
 #include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/dataset_runner.h"
+#include "posesynth/estimate/energy_probe.h"
 
 namespace posesynth {
 namespace {
@@ -161,6 +162,19 @@ TEST_F(TrainingInstanceTest, ExamplesMakeTheEnergysInputsAndItsFixedTerm) {
                                instances[i].object->model.info.diameter_mm));
     EXPECT_EQ(paper[i].make_input(poses).values,
               energy.MakeInput(instances[i].observation, poses).values);
+    // The observation moved along the rays: the energy's input on the
+    // shifted depth, the own input at no shift.
+    ASSERT_TRUE(paper[i].make_shifted_input);
+    EXPECT_EQ(paper[i].make_shifted_input(poses, 0.0).values,
+              paper[i].make_input(poses).values);
+    const cv::Mat depth =
+        ShiftedDepth(*instances[i].observation.depth_mm, 25.0);
+    Observation shifted = instances[i].observation;
+    shifted.depth_mm = &depth;
+    EXPECT_EQ(paper[i].make_shifted_input(poses, 25.0).values,
+              energy.MakeInput(shifted, poses).values);
+    EXPECT_NE(paper[i].make_shifted_input(poses, 25.0).values,
+              paper[i].make_input(poses).values);
     EXPECT_FALSE(paper[i].fixed_energy);
     ASSERT_TRUE(residual[i].fixed_energy);
     const std::vector<double> fixed = residual[i].fixed_energy(poses);

@@ -31,6 +31,11 @@ struct TrainingExample {
   // along each axis (PixelScaleTangentSteps at ground_truth); zero when
   // unknown. NearTruthRanking::sigma_px draws its poses on this scale.
   Vector6d pixel_tangent_steps = Vector6d::Zero();
+  // The inputs of poses on the image with its observed depth moved by
+  // shift_mm along the viewing rays (ShiftedDepth); empty when unknown.
+  // DepthShiftRanking needs it.
+  std::function<CnnInput(const std::vector<Pose>&, double shift_mm)>
+      make_shifted_input;
 };
 
 // A weighted set of poses whose weighted energy sum has the gradient of the
@@ -113,6 +118,23 @@ struct NearTruthRanking {
   double weight = 1.0;
   double sigma_px = 0.0;
 };
+// posesynth's addition: the truth scored on its own observation against the
+// same observation moved along the viewing rays. The learned energies
+// forgive an observed surface in front of the rendered one far more than
+// one behind it (docs/cnn_energy_probe.md: the depth-shift probe), which puts
+// their minimum behind the truth. Each step draws `pairs` shifts
+// k_j = +-u max_shift_px depth pixels (u ~ U(0, 1], the sign by a coin; a
+// depth pixel is pixel_tangent_steps[5]) and adds the gradient of
+//   L_D = (weight / pairs) sum_j softplus(f(H_gt | x) - f(H_gt | x + k_j)),
+// the network's output f alone (a fixed part, if any, is left out): the
+// truth must score lower on its own depth than on one moved either way.
+// pairs 0: none.
+struct DepthShiftRanking {
+  int pairs = 0;
+  double max_shift_px = 3.0;
+  double weight = 1.0;
+};
+
 // The farther pose of one pair around `truth`: with ranking.sigma_px > 0,
 //   H_far = Plus_S(H_gt, sigma_px n),  n ~ N(0, I_6),
 // on ScaledSo3R3Manifold with S = diag(pixel_tangent_steps), about sigma_px
@@ -157,6 +179,7 @@ struct TrainerConfig {
   // (ChainStart) join H_gt as positives of L_S. 0: H_gt alone.
   int search_positives = 0;
   NearTruthRanking near_ranking;
+  DepthShiftRanking depth_ranking;
   int num_steps = 100;
   // Validation after every validation_interval steps (Sec. 4.2: every 5th).
   int validation_interval = 5;
@@ -213,6 +236,8 @@ class MaximumLikelihoodTrainer {
 
   // One SGD step on image `example`: chain, gradient, update.
   TrainingLogRow Step(int step, int example, Rng& rng);
+  // Adds L_D's gradient (DepthShiftRanking) for one example.
+  void AddDepthRanking(const TrainingExample& training, Rng& rng);
 
  private:
   TrainerConfig config_;
