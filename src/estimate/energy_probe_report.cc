@@ -146,6 +146,13 @@ std::string ProbeGroupTable(const std::vector<ProbeGroupRow>& rows,
 
 namespace {
 
+// A table's first column: the energy's name in 16 characters.
+void NameCell(std::ostringstream& out, const std::string& name) {
+  char cell[32];
+  std::snprintf(cell, sizeof(cell), "%-16s", name.substr(0, 16).c_str());
+  out << cell;
+}
+
 // profile[i] of instance r for energy e (0: a, 1: b) along `axis`.
 std::vector<double> AxisProfile(const EnergyProbeRecord& r, int energy,
                                 int axis, size_t n) {
@@ -181,17 +188,14 @@ std::string ProbeProfileTable(const std::vector<EnergyProbeRecord>& records,
       << " instances: median |offset| of the lowest sample (px), share "
          "lowest at the truth, mean interior local minima\n";
   char line[256];
-  std::snprintf(line, sizeof(line), "%-16s", "energy");
-  out << line;
+  NameCell(out, "energy");
   for (const char* axis : kTangentAxisNames) {
     std::snprintf(line, sizeof(line), " | %-18s", axis);
     out << line;
   }
   out << '\n';
   for (int e = 0; e < 2; ++e) {
-    std::snprintf(line, sizeof(line), "%-16s",
-                  (e == 0 ? name_a : name_b).substr(0, 16).c_str());
-    out << line;
+    NameCell(out, e == 0 ? name_a : name_b);
     for (int axis = 0; axis < kPoseTangentSize; ++axis) {
       std::vector<double> argmins;
       int at_truth = 0, minima = 0;
@@ -236,17 +240,14 @@ std::string ProbeDepthShiftTable(const std::vector<EnergyProbeRecord>& records,
       << " instances: median E(observed k px behind) - E(k px in front) "
          "(shift), and E(pose k px in front) - E(k px behind) (tz profile)\n";
   char line[256];
-  std::snprintf(line, sizeof(line), "%-16s", "energy");
-  out << line;
+  NameCell(out, "energy");
   for (const double k : ks) {
     std::snprintf(line, sizeof(line), " | k=%-4g shift   pose", k);
     out << line;
   }
   out << '\n';
   for (int e = 0; e < 2; ++e) {
-    std::snprintf(line, sizeof(line), "%-16s",
-                  (e == 0 ? name_a : name_b).substr(0, 16).c_str());
-    out << line;
+    NameCell(out, e == 0 ? name_a : name_b);
     for (const double k : ks) {
       const int plus = index(shifts_px, k), minus = index(shifts_px, -k);
       const int front = index(profile_offsets_px, -k);

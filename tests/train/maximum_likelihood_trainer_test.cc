@@ -400,6 +400,17 @@ TEST_F(MaximumLikelihoodTrainerTest, RankingBatchIsTheSoftplusGradient) {
                Error);
 }
 
+// The steps a trainer of `config` runs, chains started at the truth (or the
+// posesynth::Error its construction throws).
+size_t StepsRun(const TrainerConfig& config, EnergyNetwork& network,
+                const std::vector<TrainingExample>& examples) {
+  MaximumLikelihoodTrainer trainer(
+      config, network, examples,
+      [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
+      [] { return Validation{}; });
+  return trainer.Run(3).log.size();
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, FarPosesOnThePixelScaleOfEachAxis) {
   // With sigma_px, Minus_S(H_far, H_gt) on the manifold of the steps S is
   // N(0, sigma_px^2) per axis: each axis moves about sigma_px pixels, depth
@@ -448,13 +459,7 @@ TEST_F(MaximumLikelihoodTrainerTest, PixelRankingNeedsEachExamplesSteps) {
   config.near_ranking.sigma_px = 2.0;
   Rng init(2);
   EnergyNetwork network(TinyArchitecture(), init);
-  auto make = [&] {
-    MaximumLikelihoodTrainer trainer(
-        config, network, examples,
-        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
-        [] { return Validation{}; });
-    return trainer.Run(3).log.size();
-  };
+  auto make = [&] { return StepsRun(config, network, examples); };
   EXPECT_THROW(make(), Error);  // the toy examples know no steps
   for (TrainingExample& example : examples) {
     example.pixel_tangent_steps << 0.01, 0.01, 0.01, 2.0, 2.0, 10.0;
@@ -528,13 +533,7 @@ TEST_F(MaximumLikelihoodTrainerTest, DepthRankingNeedsShiftableExamples) {
   config.depth_ranking.pairs = 2;
   Rng init(2);
   EnergyNetwork network(TinyArchitecture(), init);
-  auto make = [&] {
-    MaximumLikelihoodTrainer trainer(
-        config, network, examples,
-        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
-        [] { return Validation{}; });
-    return trainer.Run(3).log.size();
-  };
+  auto make = [&] { return StepsRun(config, network, examples); };
   EXPECT_THROW(make(), Error);
   examples = ShiftableToyExamples(2, 23);
   EXPECT_EQ(make(), 1u);
