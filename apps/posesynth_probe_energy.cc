@@ -64,6 +64,13 @@ DEFINE_string(probe_output, "",
 namespace posesynth {
 namespace {
 
+// -n, ..., n (none for n = 0): the offsets of a profile or of depth shifts.
+std::vector<double> SymmetricOffsets(int n) {
+  std::vector<double> offsets;
+  for (int k = -n; n > 0 && k <= n; ++k) offsets.push_back(k);
+  return offsets;
+}
+
 // --energy or --probe_reference_energy: a factory energy, or "oracle" (the
 // diagnostic of the truth's own error, OracleEnergy, judged per instance).
 std::unique_ptr<Energy> MakeProbeEnergy(const std::string& name) {
@@ -94,13 +101,8 @@ int Run() {
   MakeProbeEnergy(FLAGS_probe_reference_energy);
   EnergyProbeOptions options;
   options.path_points = FLAGS_probe_path_points;
-  if (FLAGS_probe_profile_px > 0) {
-    for (int k = -FLAGS_probe_profile_px; k <= FLAGS_probe_profile_px; ++k)
-      options.profile_offsets_px.push_back(k);
-  }
-  for (int k = -FLAGS_probe_depth_shift_px;
-       FLAGS_probe_depth_shift_px > 0 && k <= FLAGS_probe_depth_shift_px; ++k)
-    options.depth_shifts_px.push_back(k);
+  options.profile_offsets_px = SymmetricOffsets(FLAGS_probe_profile_px);
+  options.depth_shifts_px = SymmetricOffsets(FLAGS_probe_depth_shift_px);
 
   LOG(INFO) << "posesynth_probe_energy: seed " << FLAGS_seed << ", E_a "
             << FLAGS_energy << ", E_b " << FLAGS_probe_reference_energy << "\n"

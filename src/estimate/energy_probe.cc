@@ -8,6 +8,7 @@
 #include "posesynth/core/rng.h"
 #include "posesynth/core/se3.h"
 #include "posesynth/core/so3_r3_manifold.h"
+#include "posesynth/energy/shifted_depth.h"
 #include "posesynth/estimate/ceres_refinement.h"
 
 namespace posesynth {
@@ -44,15 +45,6 @@ std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
     }
   }
   return poses;
-}
-
-cv::Mat ShiftedDepth(const cv::Mat& depth_mm, double offset_mm) {
-  if (depth_mm.type() != CV_32FC1) {
-    throw Error("ShiftedDepth: depth must be CV_32FC1");
-  }
-  cv::Mat shifted = depth_mm.clone();
-  cv::add(shifted, cv::Scalar(offset_mm), shifted, depth_mm > 0.0f);
-  return shifted;
 }
 
 int CountBelow(double value, const std::vector<double>& energies) {

@@ -21,6 +21,12 @@ bool SamePose(const Pose& a, const Pose& b) {
          a.translation_mm() == b.translation_mm();
 }
 
+// d softplus(e_near - e_far) / d e_near = sigmoid(e_near - e_far): the share
+// of a ranking pair's weight on its nearer (+) and farther (-) energy.
+double PairOrderWeight(double e_near, double e_far) {
+  return 1.0 / (1.0 + std::exp(e_far - e_near));
+}
+
 // Where the chain ran against the truth (TrainingLogRow's chain_* fields).
 void LogChainDistances(const Pose& truth, const Pose& start,
                        const std::vector<Pose>& samples, TrainingLogRow& row) {
@@ -216,7 +222,7 @@ LikelihoodGradientBatch MakeNearRankingBatch(const std::vector<Pose>& near,
   LikelihoodGradientBatch batch;
   const double per_pair = near.empty() ? 0.0 : weight / near.size();
   for (size_t k = 0; k < near.size(); ++k) {
-    const double s = 1.0 / (1.0 + std::exp(e_far[k] - e_near[k]));
+    const double s = PairOrderWeight(e_near[k], e_far[k]);
     batch.poses.push_back(near[k]);
     batch.weights.push_back(per_pair * s);
     batch.poses.push_back(far[k]);
@@ -305,7 +311,8 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
   network_.ZeroGradient();
   const std::vector<double> energies =
       network_.AccumulateGradient(input, batch.weights, &row.saturated_share);
-  if (config_.depth_ranking.pairs > 0) AddDepthRanking(training, rng);
+  // poses[0] of the batch is H_gt: its image is the truth on its own depth.
+  if (config_.depth_ranking.pairs > 0) AddDepthRanking(training, input, rng);
   row.gradient_norm = network_.GradientNorms();
   row.learning_rate = config_.schedule.Rate(step);
   row.step_norm = config_.step_rule == StepRule::kSgd
@@ -323,13 +330,13 @@ TrainingLogRow MaximumLikelihoodTrainer::Step(int step, int example, Rng& rng) {
 }
 
 void MaximumLikelihoodTrainer::AddDepthRanking(const TrainingExample& training,
-                                               Rng& rng) {
+                                               const CnnInput& own, Rng& rng) {
   const DepthShiftRanking& ranking = config_.depth_ranking;
   const std::vector<Pose> truth = {training.ground_truth};
-  // Image 0: the truth on its own depth; image 1 + j: on the j-th shift.
-  const CnnInput own = training.make_input(truth);
+  // Image 0: the truth on its own depth (own's image 0); image 1 + j: on the
+  // j-th shift.
   CnnInput input(1 + ranking.pairs, own.channels, own.size_px);
-  std::copy(own.values.begin(), own.values.end(), input.Image(0));
+  std::copy(own.Image(0), own.Image(0) + own.ImageSize(), input.Image(0));
   for (int j = 0; j < ranking.pairs; ++j) {
     const double sign = rng.Uniform() < 0.5 ? -1.0 : 1.0;
     const double shift_px = sign * ranking.max_shift_px * (1.0 - rng.Uniform());
@@ -341,7 +348,7 @@ void MaximumLikelihoodTrainer::AddDepthRanking(const TrainingExample& training,
   std::vector<double> weights(input.batch, 0.0);
   const double per_pair = ranking.weight / ranking.pairs;
   for (int j = 0; j < ranking.pairs; ++j) {
-    const double s = 1.0 / (1.0 + std::exp(f[1 + j] - f[0]));
+    const double s = PairOrderWeight(f[0], f[1 + j]);
     weights[0] += per_pair * s;
     weights[1 + j] = -per_pair * s;
   }

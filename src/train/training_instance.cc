@@ -5,9 +5,9 @@
 
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
+#include "posesynth/energy/shifted_depth.h"
 #include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/dataset_runner.h"
-#include "posesynth/estimate/energy_probe.h"
 #include "posesynth/train/prediction_memory.h"
 
 namespace posesynth {

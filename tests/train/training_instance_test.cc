@@ -7,9 +7,9 @@
 #include "../shared_test_data.h"
 #include "posesynth/cnn/energy_network.h"
 #include "posesynth/core/error.h"
+#include "posesynth/energy/shifted_depth.h"
 #include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/dataset_runner.h"
-#include "posesynth/estimate/energy_probe.h"
 
 namespace posesynth {
 namespace {

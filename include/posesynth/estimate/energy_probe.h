@@ -1,7 +1,6 @@
 #pragma once
 
 #include <cstdint>
-#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -41,15 +40,6 @@ std::vector<Pose> PathPoses(const Pose& from, const Pose& to, int num_points);
 std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
                                    double diameter_mm,
                                    const std::vector<double>& offsets_px);
-
-// The observed depth moved by offset_mm along the viewing rays: every
-// measured pixel (d > 0) becomes d + offset_mm, pixels without depth stay 0.
-// At the truth, E with the depth moved by +k depth pixels (k s_tz,
-// PixelScaleTangentSteps) sees in its depth channels what the tz profile
-// sees at -k (both are relative to the pose's t_z), with the window, the
-// silhouette and the forest's prediction left at the truth's: the two
-// differ only by what the pose's move does to those.
-cv::Mat ShiftedDepth(const cv::Mat& depth_mm, double offset_mm);
 
 // How many of `energies` are strictly below `value`: the rank of an energy
 // `value` among them (0 = lowest).

@@ -236,10 +236,13 @@ class MaximumLikelihoodTrainer {
 
   // One SGD step on image `example`: chain, gradient, update.
   TrainingLogRow Step(int step, int example, Rng& rng);
-  // Adds L_D's gradient (DepthShiftRanking) for one example.
-  void AddDepthRanking(const TrainingExample& training, Rng& rng);
 
  private:
+  // Adds L_D's gradient (DepthShiftRanking) for one example; own's first
+  // image is the example's truth on its own depth.
+  void AddDepthRanking(const TrainingExample& training, const CnnInput& own,
+                       Rng& rng);
+
   TrainerConfig config_;
   EnergyNetwork& network_;
   std::vector<TrainingExample> examples_;
