@@ -4,16 +4,18 @@
 // each wrong estimate: the truth's energy against the estimate's, the truth's
 // rank among the refined candidates, whether a correct hypothesis was there,
 // and both energies along the path from the truth to the estimate; around
-// the truth, both energies along the Ceres stage's six tangent axes, and
+// the truth, both energies along the Ceres stage's six tangent axes,
 // (--probe_depth_shift_px) with the observed depth moved towards and away
-// from the camera.
+// from the camera, and (--probe_channel_swaps, a CNN --energy) the learned
+// energy along the axes with one input channel moved at a time.
 //
 //   posesynth_probe_energy --flagfile=configs/paper.flags --dataset=H
 //       --split=test --forest=f.bin --energy=cnn --cnn_weights=w.pscnn
 //       --probe_output=/tmp/probe   (one line)
 // prints the tables (also in /tmp/probe.txt) and writes
 // /tmp/probe_{instances,paths,profiles}.csv, /tmp/probe_profiles.png,
-// /tmp/probe_paths.png and, with depth shifts, /tmp/probe_depth_shifts.csv.
+// /tmp/probe_paths.png and, with depth shifts, /tmp/probe_depth_shifts.csv,
+// with channel swaps, /tmp/probe_channel_swaps.csv.
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -30,6 +32,7 @@
 #include "forest_flags.h"
 #include "posesynth/core/atomic_file.h"
 #include "posesynth/core/error.h"
+#include "posesynth/energy/cnn_energy.h"
 #include "posesynth/energy/energy_factory.h"
 #include "posesynth/energy/oracle_energy.h"
 #include "posesynth/estimate/dataset_runner.h"
@@ -54,6 +57,9 @@ DEFINE_int32(probe_profile_px, 10,
 DEFINE_int32(probe_depth_shift_px, 0,
              "the truth's energies with the observed depth moved by -N..N "
              "depth pixels (0: none)");
+DEFINE_bool(probe_channel_swaps, false,
+            "the CNN --energy along the profiles with one input channel "
+            "moved with the pose at a time, the others at the truth's");
 DEFINE_double(probe_occlusion_split, 0.2,
               "the occlusion that splits the table's groups");
 DEFINE_string(probe_output, "",
@@ -97,12 +103,19 @@ int Run() {
     throw Error("--probe_occlusion_split must be in (0, 1)");
   RasterizeOnTheDrawingThread();
   const BopDataset dataset(FLAGS_dataset);
-  MakeProbeEnergy(FLAGS_energy);  // throws on bad flags
+  const std::unique_ptr<Energy> probed = MakeProbeEnergy(FLAGS_energy);
+  if (FLAGS_probe_channel_swaps && (FLAGS_probe_profile_px == 0 ||
+                                    !dynamic_cast<CnnEnergy*>(probed.get()))) {
+    throw Error(
+        "--probe_channel_swaps needs a CNN --energy and --probe_profile_px > "
+        "0");
+  }
   MakeProbeEnergy(FLAGS_probe_reference_energy);
   EnergyProbeOptions options;
   options.path_points = FLAGS_probe_path_points;
   options.profile_offsets_px = SymmetricOffsets(FLAGS_probe_profile_px);
   options.depth_shifts_px = SymmetricOffsets(FLAGS_probe_depth_shift_px);
+  options.channel_swaps = FLAGS_probe_channel_swaps;
 
   LOG(INFO) << "posesynth_probe_energy: seed " << FLAGS_seed << ", E_a "
             << FLAGS_energy << ", E_b " << FLAGS_probe_reference_energy << "\n"
@@ -173,7 +186,11 @@ int Run() {
            : "\n" + ProbeDepthShiftTable(all, options.depth_shifts_px,
                                          options.profile_offsets_px,
                                          FLAGS_energy,
-                                         FLAGS_probe_reference_energy));
+                                         FLAGS_probe_reference_energy)) +
+      (options.channel_swaps
+           ? "\n" + ProbeChannelSwapTable(all, options.profile_offsets_px,
+                                          FLAGS_energy)
+           : std::string());
   std::printf("\n%zu instances, %zu frames, seed %llu\n%s", all.size(),
               frames.size(), static_cast<unsigned long long>(FLAGS_seed),
               table.c_str());
@@ -196,6 +213,11 @@ int Run() {
     if (!options.depth_shifts_px.empty()) {
       WriteFileAtomically(out + "_depth_shifts.csv",
                           ProbeDepthShiftsCsv(all, options.depth_shifts_px));
+    }
+    if (options.channel_swaps) {
+      WriteFileAtomically(
+          out + "_channel_swaps.csv",
+          ProbeChannelSwapsCsv(all, options.profile_offsets_px));
     }
     LOG(INFO) << "wrote " << out << ".txt, " << out << "_instances.csv, " << out
               << "_paths.csv, " << out << "_paths.png"

@@ -8,6 +8,7 @@
 #include "posesynth/core/rng.h"
 #include "posesynth/core/se3.h"
 #include "posesynth/core/so3_r3_manifold.h"
+#include "posesynth/energy/channel_swap.h"
 #include "posesynth/energy/shifted_depth.h"
 #include "posesynth/estimate/ceres_refinement.h"
 
@@ -146,6 +147,12 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
                                 uint64_t seed, uint64_t key) {
   Energy& energy_a = estimator_a.energy();
   Energy& energy_b = estimator_b.energy();
+  auto* cnn_a = dynamic_cast<CnnEnergy*>(&energy_a);
+  if (options.channel_swaps &&
+      (options.profile_offsets_px.empty() || cnn_a == nullptr)) {
+    throw Error(
+        "ProbeInstance: channel swaps need profiles and a CNN energy as E_a");
+  }
   EnergyProbeRecord record;
   record.truth_energy_a = energy_a.Evaluate(observation, truth);
   record.truth_energy_b = energy_b.Evaluate(observation, truth);
@@ -163,6 +170,10 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
         options.profile_offsets_px);
     record.profile_energy_a = energy_a.EvaluateBatch(observation, profile);
     record.profile_energy_b = energy_b.EvaluateBatch(observation, profile);
+    if (options.channel_swaps) {
+      record.channel_swap_energy_a =
+          ChannelSwapEnergies(*cnn_a, observation, truth, profile);
+    }
   }
   if (!options.depth_shifts_px.empty()) {
     const double step_mm = PixelScaleTangentSteps(
@@ -274,6 +285,32 @@ std::string ProbeDepthShiftsCsv(const std::vector<EnergyProbeRecord>& records,
       out << ',' << Number(shifts_px[k]) << ','
           << Number(r.depth_shift_energy_a[k]) << ','
           << Number(r.depth_shift_energy_b[k]) << '\n';
+    }
+  }
+  return out.str();
+}
+
+std::string ProbeChannelSwapsCsv(const std::vector<EnergyProbeRecord>& records,
+                                 const std::vector<double>& offsets_px) {
+  std::ostringstream out;
+  out << "scene_id,im_id,gt_index,obj_id,channel,axis,offset_px,energy_a\n";
+  const size_t n = offsets_px.size();
+  for (const EnergyProbeRecord& r : records) {
+    if (r.channel_swap_energy_a.size() !=
+        CnnEnergy::kNumChannels * kPoseTangentSize * n)
+      continue;
+    for (int c = 0; c < CnnEnergy::kNumChannels; ++c) {
+      for (int axis = 0; axis < kPoseTangentSize; ++axis) {
+        for (size_t k = 0; k < n; ++k) {
+          InstanceKey(out, r);
+          out << ',' << kCnnChannelNames[c] << ',' << kTangentAxisNames[axis]
+              << ',' << Number(offsets_px[k]) << ','
+              << Number(
+                     r.channel_swap_energy_a[(c * kPoseTangentSize + axis) * n +
+                                             k])
+              << '\n';
+        }
+      }
     }
   }
   return out.str();

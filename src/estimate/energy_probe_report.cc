@@ -9,6 +9,7 @@
 
 #include "posesynth/core/error.h"
 #include "posesynth/core/quantile.h"
+#include "posesynth/energy/channel_swap.h"
 
 namespace posesynth {
 
@@ -269,6 +270,78 @@ std::string ProbeDepthShiftTable(const std::vector<EnergyProbeRecord>& records,
                       Quantile(pose, 0.5));
       std::snprintf(line, sizeof(line), " | %11.3f %6s", Quantile(shift, 0.5),
                     pose_text);
+      out << line;
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string ProbeChannelSwapTable(const std::vector<EnergyProbeRecord>& records,
+                                  const std::vector<double>& offsets_px,
+                                  const std::string& name_a) {
+  const size_t n = offsets_px.size();
+  const size_t swaps = CnnEnergy::kNumChannels * kPoseTangentSize * n;
+  std::vector<double> ks;
+  for (const double k : offsets_px) {
+    if (k > 0.0 &&
+        std::find(offsets_px.begin(), offsets_px.end(), -k) != offsets_px.end())
+      ks.push_back(k);
+  }
+  const auto index = [&](double value) {
+    return std::find(offsets_px.begin(), offsets_px.end(), value) -
+           offsets_px.begin();
+  };
+  int count = 0;
+  for (const EnergyProbeRecord& r : records)
+    count += HasProfiles(r, n) && r.channel_swap_energy_a.size() == swaps;
+  std::ostringstream out;
+  out << "channels of " << name_a << ", " << count
+      << " instances: mean signed offset of the lowest sample (px) with all "
+         "channels or one moved with the pose, and along tz the median "
+         "E(tz - k) - E(tz + k)\n";
+  char line[256];
+  NameCell(out, "moved");
+  for (const char* axis : kTangentAxisNames) {
+    std::snprintf(line, sizeof(line), " %6s", axis);
+    out << line;
+  }
+  out << " |";
+  for (const double k : ks) {
+    std::snprintf(line, sizeof(line), " tz k=%-3g", k);
+    out << line;
+  }
+  out << '\n';
+  // Row -1: E_a's own profile; row c: channel c moved alone.
+  for (int c = -1; c < CnnEnergy::kNumChannels; ++c) {
+    NameCell(out, c < 0 ? "all channels" : kCnnChannelNames[c]);
+    const auto profile = [&](const EnergyProbeRecord& r, int axis) {
+      if (c < 0) return AxisProfile(r, 0, axis, n);
+      const auto first =
+          r.channel_swap_energy_a.begin() + (c * kPoseTangentSize + axis) * n;
+      return std::vector<double>(first, first + n);
+    };
+    for (int axis = 0; axis < kPoseTangentSize; ++axis) {
+      double sum = 0.0;
+      for (const EnergyProbeRecord& r : records) {
+        if (!HasProfiles(r, n) || r.channel_swap_energy_a.size() != swaps)
+          continue;
+        sum += DescribeProfile(offsets_px, profile(r, axis)).argmin_offset;
+      }
+      std::snprintf(line, sizeof(line), " %6.2f",
+                    count > 0 ? sum / count : 0.0);
+      out << line;
+    }
+    out << " |";
+    for (const double k : ks) {
+      std::vector<double> asymmetry;
+      for (const EnergyProbeRecord& r : records) {
+        if (!HasProfiles(r, n) || r.channel_swap_energy_a.size() != swaps)
+          continue;
+        const std::vector<double> tz = profile(r, 5);
+        asymmetry.push_back(tz[index(-k)] - tz[index(k)]);
+      }
+      std::snprintf(line, sizeof(line), " %8.3f", Quantile(asymmetry, 0.5));
       out << line;
     }
     out << '\n';

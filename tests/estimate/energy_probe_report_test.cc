@@ -154,6 +154,44 @@ TEST(ProbeDepthShiftTableTest, MediansOfBehindMinusInFront) {
       << table;
 }
 
+TEST(ProbeChannelSwapTableTest, OffsetsOfTheLowestSampleAndTzAsymmetry) {
+  // Offsets -1, 0, 1. f's own profiles are lowest at the truth on every
+  // axis; with the observed depth moved alone the tz profile is lowest at +1
+  // (E(-1) - E(+1) = 3), every other profile at the truth.
+  const std::vector<double> offsets = {-1, 0, 1};
+  EnergyProbeRecord r;
+  r.profile_energy_a.assign(18, 1.0);
+  r.profile_energy_b.assign(18, 1.0);
+  for (int axis = 0; axis < 6; ++axis) r.profile_energy_a[axis * 3 + 1] = 0.0;
+  for (int c = 0; c < 6; ++c) {
+    for (int axis = 0; axis < 6; ++axis) {
+      const bool moved = c == 0 && axis == 5;
+      for (const double e : moved ? std::vector<double>{3.0, 1.0, 0.0}
+                                  : std::vector<double>{1.0, 0.0, 1.0}) {
+        r.channel_swap_energy_a.push_back(e);
+      }
+    }
+  }
+  EnergyProbeRecord no_swaps = r;  // left out of the table
+  no_swaps.channel_swap_energy_a.clear();
+  const std::string table =
+      ProbeChannelSwapTable({r, r, no_swaps}, offsets, "f");
+  EXPECT_NE(table.find("channels of f, 2 instances"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("all channels       0.00   0.00   0.00   0.00   0.00"
+                       "   0.00 |    0.000"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("observed_depth     0.00   0.00   0.00   0.00   0.00"
+                       "   1.00 |    3.000"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("coordinates        0.00   0.00   0.00   0.00   0.00"
+                       "   0.00 |    0.000"),
+            std::string::npos)
+      << table;
+}
+
 TEST(DrawProbeTest, DrawsCurvesOnWhite) {
   const std::vector<double> offsets = {-1, 0, 1};
   EnergyProbeRecord record;

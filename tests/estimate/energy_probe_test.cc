@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "../energy/synthetic_frame_testing.h"
+#include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/se3.h"
 #include "posesynth/energy/brachmann_energy.h"
+#include "posesynth/energy/cnn_energy.h"
 #include "posesynth/energy/oracle_energy.h"
 #include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/scheme_ablation.h"
@@ -191,6 +193,44 @@ TEST_F(ProbeInstanceTest, RefusesAnEstimatorWithASeparateSearchEnergy) {
                Error);
 }
 
+TEST_F(ProbeInstanceTest, ChannelSwapsOfACnnEnergyStartFromTheTruthsEnergy) {
+  ConfigureAllocatorForTorch(2);
+  CnnArchitecture architecture;
+  architecture.input_size_px = 24;
+  architecture.conv1 = architecture.conv2 = architecture.conv3 = 3;
+  architecture.conv4 = architecture.fc1 = architecture.fc2 = 4;
+  Rng rng(4);
+  CnnEnergy cnn(std::make_shared<EnergyNetwork>(architecture, rng),
+                CnnEnergyConfig());
+  const PoseErrors errors(frame_.model);
+  PoseEstimator by_cnn(config_, cnn);
+  PoseEstimator by_brachmann(config_, brachmann_);
+  EnergyProbeOptions options;
+  options.profile_offsets_px = {-2, -1, 0, 1, 2};
+  options.channel_swaps = true;
+  const EnergyProbeRecord record =
+      ProbeInstance(by_cnn, by_brachmann, frame_.observation(), frame_.truth,
+                    errors, options, 7, AblationInstanceKey(1, 2, 0));
+  // Six channels of six axes of five offsets; at offset 0 every channel is
+  // the truth's own.
+  ASSERT_EQ(record.channel_swap_energy_a.size(), 6u * 6 * 5);
+  for (int c = 0; c < 6; ++c) {
+    for (int axis = 0; axis < 6; ++axis) {
+      EXPECT_NEAR(record.channel_swap_energy_a[(c * 6 + axis) * 5 + 2],
+                  record.truth_energy_a,
+                  1e-5 * (1 + std::abs(record.truth_energy_a)));
+    }
+  }
+  // Brachmann's energy has no channels; swaps need the profiles' poses.
+  EXPECT_THROW(ProbeInstance(by_brachmann, by_cnn, frame_.observation(),
+                             frame_.truth, errors, options, 7, 1),
+               Error);
+  options.profile_offsets_px.clear();
+  EXPECT_THROW(ProbeInstance(by_cnn, by_brachmann, frame_.observation(),
+                             frame_.truth, errors, options, 7, 1),
+               Error);
+}
+
 TEST(ProbeCsvTest, OneRowPerInstancePathPointAndProfileSample) {
   EnergyProbeRecord record;
   record.scene_id = 3;
@@ -218,6 +258,14 @@ TEST(ProbeCsvTest, OneRowPerInstancePathPointAndProfileSample) {
   const std::string shifts = ProbeDepthShiftsCsv({record}, {-2, 2});
   EXPECT_EQ(lines(shifts), 1 + 2);
   EXPECT_NE(shifts.find("3,4,0,8,2,6,8"), std::string::npos) << shifts;
+  // Six channels of six axes of two offsets; the last is coordinates, tz, 1.
+  for (int i = 0; i < 72; ++i) record.channel_swap_energy_a.push_back(i);
+  const std::string swaps = ProbeChannelSwapsCsv({record}, {-1, 1});
+  EXPECT_EQ(lines(swaps), 1 + 72);
+  EXPECT_NE(swaps.find("3,4,0,8,coordinates,tz,1,71"), std::string::npos)
+      << swaps;
+  EXPECT_NE(swaps.find("3,4,0,8,observed_depth,rx,-1,0"), std::string::npos)
+      << swaps;
 }
 
 }  // namespace

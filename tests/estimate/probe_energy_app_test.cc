@@ -135,6 +135,11 @@ TEST_F(ProbeEnergyAppTest, BadFlagsAreNamedAndExitWithOne) {
       1);
   EXPECT_NE(ReadText(log).find("--probe_depth_shift_px"), std::string::npos)
       << ReadText(log);
+  // The truth's own error has no input channels.
+  EXPECT_EQ(testing::RunProgram(kApp, Flags() + " --probe_channel_swaps", log),
+            1);
+  EXPECT_NE(ReadText(log).find("--probe_channel_swaps"), std::string::npos)
+      << ReadText(log);
 }
 
 }  // namespace

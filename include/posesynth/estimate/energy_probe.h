@@ -25,7 +25,8 @@ namespace posesynth {
 //   - both energies along the path from the truth to its estimate
 //     (PathPoses);
 // and both energies around the truth along the six pixel-scaled tangent
-// axes of the Ceres stage (AxisProfilePoses).
+// axes of the Ceres stage (AxisProfilePoses), and for a learned E_a which of
+// its input channels carries its change along them (ChannelSwapEnergies).
 
 // Poses on the path from `from` to `to` at t = i / (n - 1), i = 0..n-1
 // (InterpolatePose: the rotation's geodesic, a straight line in
@@ -85,12 +86,18 @@ struct EnergyProbeRecord {
   // E_a and E_b at the truth on ShiftedDepth(depth, k s_tz) for each k of
   // depth_shifts_px.
   std::vector<double> depth_shift_energy_a, depth_shift_energy_b;
+  // ChannelSwapEnergies(truth, AxisProfilePoses(truth, profile_offsets_px))
+  // of E_a: channel c, axis a, offset k at (c * 6 + a) * offsets + k.
+  std::vector<double> channel_swap_energy_a;
 };
 
 struct EnergyProbeOptions {
   int path_points = 11;                    // t = 0, 0.1, ..., 1
   std::vector<double> profile_offsets_px;  // empty: no profiles
   std::vector<double> depth_shifts_px;     // empty: no depth shifts
+  // E_a's channel swaps along the profiles (E_a must be a CnnEnergy and the
+  // profiles must be asked for).
+  bool channel_swaps = false;
 };
 
 // Probes one instance. The two estimators share the hypothesis stage's
@@ -116,5 +123,9 @@ std::string ProbeProfilesCsv(const std::vector<EnergyProbeRecord>& records,
 // One row per depth shift (probe_depth_shifts.csv: shift_px, E_a, E_b).
 std::string ProbeDepthShiftsCsv(const std::vector<EnergyProbeRecord>& records,
                                 const std::vector<double>& shifts_px);
+// One row per channel swap (probe_channel_swaps.csv: channel, axis,
+// offset_px, E_a's network energy).
+std::string ProbeChannelSwapsCsv(const std::vector<EnergyProbeRecord>& records,
+                                 const std::vector<double>& offsets_px);
 
 }  // namespace posesynth

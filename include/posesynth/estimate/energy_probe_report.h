@@ -73,6 +73,16 @@ std::string ProbeDepthShiftTable(const std::vector<EnergyProbeRecord>& records,
                                  const std::string& name_a,
                                  const std::string& name_b);
 
+// Which input channel of E_a moves its minimum (the records' channel swaps):
+// per row, f along the profiles with every channel moved (E_a's profile) and
+// with one channel moved at a time (ChannelSwapEnergies), the mean signed
+// offset of the lowest sample per axis (px, positive along the axis: for tz
+// behind the truth), and along tz the median E(tz - k) - E(tz + k) for each
+// k > 0 of the offsets (positive: the pose in front costs more).
+std::string ProbeChannelSwapTable(const std::vector<EnergyProbeRecord>& records,
+                                  const std::vector<double>& offsets_px,
+                                  const std::string& name_a);
+
 // The profiles as one panel per tangent axis: for each energy the median
 // over instances of its profile normalised to [0, 1] (E - min) / (max - min)
 // per instance, with the 25th and 75th percentiles. CV_8UC3 BGR on white.

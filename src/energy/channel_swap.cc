@@ -1,0 +1,38 @@
+#include "posesynth/energy/channel_swap.h"
+
+#include <algorithm>
+
+namespace posesynth {
+
+std::vector<double> ChannelSwapEnergies(CnnEnergy& energy,
+                                        const Observation& observation,
+                                        const Pose& reference,
+                                        const std::vector<Pose>& poses) {
+  constexpr int kChannels = CnnEnergy::kNumChannels;
+  const size_t n = poses.size();
+  std::vector<double> energies(kChannels * n, 0.0);
+  if (n == 0) return energies;
+  const CnnInput base = energy.MakeInput(observation, {reference});
+  const CnnInput moved = energy.MakeInput(observation, poses);
+  const size_t plane = static_cast<size_t>(base.size_px) * base.size_px;
+  // One batch: entry c * n + i is H_0's image with plane c of H_i's.
+  CnnInput swapped(static_cast<int>(kChannels * n), kChannels, base.size_px);
+  for (int c = 0; c < kChannels; ++c) {
+    for (size_t i = 0; i < n; ++i) {
+      float* image = swapped.Image(static_cast<int>(c * n + i));
+      std::copy(base.Image(0), base.Image(0) + base.ImageSize(), image);
+      const float* source = moved.Image(static_cast<int>(i)) + c * plane;
+      std::copy(source, source + plane, image + c * plane);
+    }
+  }
+  for (const auto& network : energy.networks()) {
+    const std::vector<double> f = network->Forward(swapped);
+    for (size_t k = 0; k < f.size(); ++k) energies[k] += f[k];
+  }
+  for (double& e : energies) {
+    e /= static_cast<double>(energy.networks().size());
+  }
+  return energies;
+}
+
+}  // namespace posesynth

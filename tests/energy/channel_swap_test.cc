@@ -1,0 +1,116 @@
+#include "posesynth/energy/channel_swap.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "posesynth/cnn/torch_runtime.h"
+#include "synthetic_frame_testing.h"
+
+namespace posesynth {
+namespace {
+
+using testing::MakeSyntheticFrame;
+using testing::SyntheticFrame;
+using testing::SyntheticFrameOptions;
+
+CnnArchitecture SmallArchitecture() {
+  CnnArchitecture architecture;
+  architecture.input_size_px = 24;
+  architecture.conv1 = architecture.conv2 = architecture.conv3 = 3;
+  architecture.conv4 = architecture.fc1 = architecture.fc2 = 4;
+  return architecture;
+}
+
+// A small random network whose first convolution reads channel `channel`
+// alone (its C1 weights on the other input channels are zero), so that its
+// energy depends on that channel only.
+std::shared_ptr<EnergyNetwork> NetworkReadingOnly(int channel) {
+  const CnnArchitecture architecture = SmallArchitecture();
+  Rng rng(5);
+  auto network = std::make_shared<EnergyNetwork>(architecture, rng);
+  std::vector<float> parameters = network->Parameters();
+  // C1's weight comes first: conv1 x 6 x 3 x 3.
+  for (int out = 0; out < architecture.conv1; ++out) {
+    for (int in = 0; in < CnnEnergy::kNumChannels; ++in) {
+      if (in == channel) continue;
+      for (int k = 0; k < 9; ++k) {
+        parameters[(out * CnnEnergy::kNumChannels + in) * 9 + k] = 0.0f;
+      }
+    }
+  }
+  network->SetParameters(parameters);
+  network->ScaleOutputLayer(1000.0);  // as training starts (Sec. 4.2)
+  return network;
+}
+
+class ChannelSwapTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
+  // The generated frame with a band of missing depth across the object
+  // (its centre projects near column 173), so that the depth mask varies.
+  ChannelSwapTest() : frame_(MakeSyntheticFrame(SyntheticFrameOptions())) {
+    frame_.depth_mm.colRange(160, 176).setTo(0.0f);
+  }
+
+  // The truth turned by 8 degrees and moved 6 mm sideways, and turned by 4
+  // degrees about another axis and moved 40 mm away from the camera (a turn
+  // alone leaves the observed channels, whose window follows the pose's
+  // projection and scale, and a move alone hardly changes the rendered
+  // ones).
+  std::vector<Pose> Moved() const {
+    const Eigen::Vector3d t = frame_.truth.translation_mm();
+    const Eigen::Matrix3d r = frame_.truth.rotation();
+    return {Pose(SO3Exp(Eigen::Vector3d(0.14, 0, 0)) * r,
+                 t + Eigen::Vector3d(6, 0, 0)),
+            Pose(SO3Exp(Eigen::Vector3d(0, 0.05, 0.05)) * r,
+                 t + Eigen::Vector3d(0, 0, 40))};
+  }
+
+  SyntheticFrame frame_;
+};
+
+TEST_F(ChannelSwapTest, OnlyTheChannelTheNetworkReadsCarriesItsChange) {
+  const std::vector<Pose> moved = Moved();
+  for (int c = 0; c < CnnEnergy::kNumChannels; ++c) {
+    CnnEnergy energy(NetworkReadingOnly(c), CnnEnergyConfig());
+    const double f_reference =
+        energy.Evaluate(frame_.observation(), frame_.truth);
+    const std::vector<double> f_moved =
+        energy.EvaluateBatch(frame_.observation(), moved);
+    const std::vector<double> swapped =
+        ChannelSwapEnergies(energy, frame_.observation(), frame_.truth, moved);
+    ASSERT_EQ(swapped.size(), CnnEnergy::kNumChannels * moved.size());
+    for (size_t i = 0; i < moved.size(); ++i) {
+      // Each pose changes every channel, by more than the tolerance below.
+      ASSERT_GT(std::abs(f_moved[i] - f_reference),
+                1e-5 * (1.0 + std::abs(f_reference)))
+          << kCnnChannelNames[c] << " pose " << i;
+      for (int s = 0; s < CnnEnergy::kNumChannels; ++s) {
+        const double expected = s == c ? f_moved[i] : f_reference;
+        EXPECT_NEAR(swapped[s * moved.size() + i], expected,
+                    1e-6 * (1.0 + std::abs(expected)))
+            << "network reads " << kCnnChannelNames[c] << ", swapped "
+            << kCnnChannelNames[s] << ", pose " << i;
+      }
+    }
+  }
+}
+
+TEST_F(ChannelSwapTest, TheReferenceItselfGivesItsEnergyInEveryChannel) {
+  Rng rng(3);
+  CnnEnergy energy(std::make_shared<EnergyNetwork>(SmallArchitecture(), rng),
+                   CnnEnergyConfig());
+  const double f = energy.Evaluate(frame_.observation(), frame_.truth);
+  const std::vector<double> swapped = ChannelSwapEnergies(
+      energy, frame_.observation(), frame_.truth, {frame_.truth});
+  ASSERT_EQ(swapped.size(), static_cast<size_t>(CnnEnergy::kNumChannels));
+  for (const double g : swapped) EXPECT_NEAR(g, f, 1e-5 * (1.0 + std::abs(f)));
+  EXPECT_TRUE(
+      ChannelSwapEnergies(energy, frame_.observation(), frame_.truth, {})
+          .size() == 0);
+}
+
+}  // namespace
+}  // namespace posesynth
