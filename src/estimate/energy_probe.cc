@@ -1,6 +1,7 @@
 #include "posesynth/estimate/energy_probe.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -61,8 +62,13 @@ ProfileShape DescribeProfile(const std::vector<double>& offsets,
                 " energies");
   }
   ProfileShape shape;
-  const size_t lowest =
-      std::min_element(energies.begin(), energies.end()) - energies.begin();
+  size_t lowest = 0;
+  for (size_t i = 1; i < energies.size(); ++i) {
+    if (energies[i] < energies[lowest] ||
+        (energies[i] == energies[lowest] &&
+         std::abs(offsets[i]) < std::abs(offsets[lowest])))
+      lowest = i;
+  }
   shape.argmin_offset = offsets[lowest];
   for (size_t i = 1; i + 1 < energies.size(); ++i) {
     if (energies[i] < energies[i - 1] && energies[i] < energies[i + 1])

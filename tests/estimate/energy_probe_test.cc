@@ -102,6 +102,11 @@ TEST(DescribeProfileTest, FindsTheLowestSampleAndInteriorMinima) {
   const ProfileShape slope = DescribeProfile(offsets, {7, 6, 5, 4, 3, 2, 1});
   EXPECT_EQ(slope.argmin_offset, 3.0);
   EXPECT_EQ(slope.interior_minima, 0);
+  // Of equally low samples, the one nearest the truth: a flat profile is
+  // lowest at 0, a flat floor from -3 to -1 at -1.
+  EXPECT_EQ(DescribeProfile(offsets, {2, 2, 2, 2, 2, 2, 2}).argmin_offset, 0.0);
+  EXPECT_EQ(DescribeProfile(offsets, {1, 1, 1, 3, 4, 5, 6}).argmin_offset,
+            -1.0);
   EXPECT_THROW(DescribeProfile(offsets, {1, 2}), Error);
 }
 

@@ -47,8 +47,9 @@ std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
 int CountBelow(double value, const std::vector<double>& energies);
 
 // The shape of a profile E(offset) sampled at increasing offsets: the offset
-// of its lowest sample, and its strict local minima inside (a sample lower
-// than both neighbours; the ends are not counted).
+// of its lowest sample (of equally low ones, the nearest offset 0: a flat
+// profile is lowest at the truth), and its strict local minima inside (a
+// sample lower than both neighbours; the ends are not counted).
 struct ProfileShape {
   double argmin_offset = 0.0;
   int interior_minima = 0;
