@@ -152,6 +152,10 @@ DEFINE_int32(cnn_depth_pairs,
 DEFINE_double(cnn_depth_max_shift_px,
               posesynth::flag_defaults::kTrainer.depth_ranking.max_shift_px,
               "with --cnn_depth_pairs: the largest shift, in depth pixels");
+DEFINE_bool(cnn_depth_pairs_move_pose,
+            posesynth::flag_defaults::kTrainer.depth_ranking.move_pose,
+            "with --cnn_depth_pairs: move the pose along the camera's z "
+            "axis instead of the observed depth");
 DEFINE_double(cnn_depth_weight,
               posesynth::flag_defaults::kTrainer.depth_ranking.weight,
               "with --cnn_depth_pairs: the term's weight");
@@ -304,6 +308,7 @@ int Run() {
   config.depth_ranking.pairs = FLAGS_cnn_depth_pairs;
   config.depth_ranking.max_shift_px = FLAGS_cnn_depth_max_shift_px;
   config.depth_ranking.weight = FLAGS_cnn_depth_weight;
+  config.depth_ranking.move_pose = FLAGS_cnn_depth_pairs_move_pose;
   config.truth_spread.sigmas = {FLAGS_cnn_truth_spread_rotation_rad,
                                 FLAGS_cnn_truth_spread_translation_mm};
   config.num_steps = FLAGS_cnn_steps;

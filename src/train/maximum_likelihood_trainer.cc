@@ -171,7 +171,7 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
   }
   if (config.depth_ranking.pairs > 0) {
     for (const TrainingExample& example : examples_) {
-      if (!example.make_shifted_input ||
+      if ((!config.depth_ranking.move_pose && !example.make_shifted_input) ||
           !(example.pixel_tangent_steps[5] > 0.0)) {
         throw Error(
             "MaximumLikelihoodTrainer: depth_ranking needs every example's "
@@ -333,16 +333,27 @@ void MaximumLikelihoodTrainer::AddDepthRanking(const TrainingExample& training,
                                                const CnnInput& own, Rng& rng) {
   const DepthShiftRanking& ranking = config_.depth_ranking;
   const std::vector<Pose> truth = {training.ground_truth};
-  // Image 0: the truth on its own depth (own's image 0); image 1 + j: on the
-  // j-th shift.
+  // Image 0: the truth on its own depth (own's image 0); image 1 + j: the
+  // j-th shift of the depth, or of the pose.
   CnnInput input(1 + ranking.pairs, own.channels, own.size_px);
   std::copy(own.Image(0), own.Image(0) + own.ImageSize(), input.Image(0));
+  std::vector<Pose> moved;
   for (int j = 0; j < ranking.pairs; ++j) {
     const double sign = rng.Uniform() < 0.5 ? -1.0 : 1.0;
     const double shift_px = sign * ranking.max_shift_px * (1.0 - rng.Uniform());
-    const CnnInput shifted = training.make_shifted_input(
-        truth, shift_px * training.pixel_tangent_steps[5]);
+    const double shift_mm = shift_px * training.pixel_tangent_steps[5];
+    if (ranking.move_pose) {
+      moved.emplace_back(training.ground_truth.rotation(),
+                         training.ground_truth.translation_mm() +
+                             Eigen::Vector3d(0.0, 0.0, shift_mm));
+      continue;
+    }
+    const CnnInput shifted = training.make_shifted_input(truth, shift_mm);
     std::copy(shifted.values.begin(), shifted.values.end(), input.Image(1 + j));
+  }
+  if (ranking.move_pose) {
+    const CnnInput shifted = training.make_input(moved);
+    std::copy(shifted.values.begin(), shifted.values.end(), input.Image(1));
   }
   const std::vector<double> f = network_.Forward(input);
   std::vector<double> weights(input.batch, 0.0);

@@ -527,6 +527,50 @@ TEST_F(MaximumLikelihoodTrainerTest, DepthRankingRaisesTheShiftedTruth) {
   EXPECT_GT(with, without + 1e-3);
 }
 
+TEST_F(MaximumLikelihoodTrainerTest, DepthRankingOfMovedPosesRaisesThem) {
+  // move_pose: the same steps with and without L_D on poses moved along z,
+  // on examples that cannot shift their observation: with it, the truth
+  // moved 20-30 mm either way scores higher, relative to the truth.
+  std::vector<TrainingExample> examples = ToyExamples(3, 31);
+  for (TrainingExample& example : examples) {
+    example.pixel_tangent_steps << 0.01, 0.01, 0.01, 2.0, 2.0, 10.0;
+  }
+  auto margin = [&](const EnergyNetwork& network) {
+    double sum = 0.0;
+    for (const TrainingExample& example : examples) {
+      std::vector<Pose> poses = {example.ground_truth};
+      for (const double dz_mm : {-30.0, -20.0, 20.0, 30.0}) {
+        poses.emplace_back(example.ground_truth.rotation(),
+                           example.ground_truth.translation_mm() +
+                               Eigen::Vector3d(0, 0, dz_mm));
+      }
+      const std::vector<double> e = network.Forward(example.make_input(poses));
+      for (size_t k = 1; k < e.size(); ++k) sum += e[k] - e[0];
+    }
+    return sum / (4.0 * examples.size());
+  };
+  auto trained = [&](int pairs) {
+    TrainerConfig config = ToyConfig("", 12);
+    config.depth_ranking.pairs = pairs;
+    config.depth_ranking.weight = 20.0;
+    config.depth_ranking.move_pose = true;
+    config.step_rule = StepRule::kLayerNormalized;
+    Rng init(8);
+    EnergyNetwork network(TinyArchitecture(), init);
+    network.ScaleOutputLayer(10.0);
+    MaximumLikelihoodTrainer trainer(
+        config, network, examples,
+        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
+        [] { return Validation{}; });
+    trainer.Run(4);
+    return margin(network);
+  };
+  const double without = trained(0), with = trained(4);
+  std::printf("E(truth moved in z) - E(truth): %.4f without L_D, %.4f with\n",
+              without, with);
+  EXPECT_GT(with, without + 1e-3);
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, DepthRankingNeedsShiftableExamples) {
   std::vector<TrainingExample> examples = ToyExamples(2, 23);
   TrainerConfig config = ToyConfig("", 1);
@@ -539,6 +583,15 @@ TEST_F(MaximumLikelihoodTrainerTest, DepthRankingNeedsShiftableExamples) {
   EXPECT_EQ(make(), 1u);
   config.depth_ranking.max_shift_px = 0.0;
   EXPECT_THROW(make(), Error);
+  // Moving the pose needs the depth step, not a shiftable observation.
+  config.depth_ranking.max_shift_px = 3.0;
+  config.depth_ranking.move_pose = true;
+  examples = ToyExamples(2, 23);
+  EXPECT_THROW(make(), Error);
+  for (TrainingExample& example : examples) {
+    example.pixel_tangent_steps << 0.01, 0.01, 0.01, 2.0, 2.0, 10.0;
+  }
+  EXPECT_EQ(make(), 1u);
 }
 
 TEST_F(MaximumLikelihoodTrainerTest, RankingStepsOrderPosesNearTheTruth) {

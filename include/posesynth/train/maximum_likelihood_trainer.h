@@ -128,11 +128,18 @@ struct NearTruthRanking {
 //   L_D = (weight / pairs) sum_j softplus(f(H_gt | x) - f(H_gt | x + k_j)),
 // the network's output f alone (a fixed part, if any, is left out): the
 // truth must score lower on its own depth than on one moved either way.
-// pairs 0: none.
+// With move_pose, the pose moves instead of the observation,
+//   L_D = (weight / pairs) sum_j softplus(f(H_gt | x) - f(H_gt + k_j e_z | x)),
+// H_gt + k e_z the truth's translation moved k depth pixels along the
+// camera's z axis: window, silhouette, the forest's sampled prediction and
+// the depth channels move together, as along the probe's tz profile (the
+// observed depth alone leaves the coordinate channel's offset:
+// docs/cnn_energy_probe.md, channel swaps). pairs 0: none.
 struct DepthShiftRanking {
   int pairs = 0;
   double max_shift_px = 3.0;
   double weight = 1.0;
+  bool move_pose = false;
 };
 
 // The farther pose of one pair around `truth`: with ranking.sigma_px > 0,
