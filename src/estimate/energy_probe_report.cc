@@ -163,6 +163,21 @@ std::vector<double> AxisProfile(const EnergyProbeRecord& r, int energy,
                              all.begin() + (axis + 1) * n);
 }
 
+// The index of `value` in `values`; -1 when it is none of them.
+int IndexOf(const std::vector<double>& values, double value) {
+  const auto at = std::find(values.begin(), values.end(), value);
+  return at == values.end() ? -1 : static_cast<int>(at - values.begin());
+}
+
+// The k > 0 of `offsets` whose -k is one of them too.
+std::vector<double> PairedPositiveOffsets(const std::vector<double>& offsets) {
+  std::vector<double> ks;
+  for (const double k : offsets) {
+    if (k > 0.0 && IndexOf(offsets, -k) >= 0) ks.push_back(k);
+  }
+  return ks;
+}
+
 bool HasProfiles(const EnergyProbeRecord& r, size_t n) {
   return n > 0 && r.profile_energy_a.size() == kPoseTangentSize * n &&
          r.profile_energy_b.size() == kPoseTangentSize * n;
@@ -224,15 +239,8 @@ std::string ProbeDepthShiftTable(const std::vector<EnergyProbeRecord>& records,
                                  const std::vector<double>& profile_offsets_px,
                                  const std::string& name_a,
                                  const std::string& name_b) {
-  const auto index = [](const std::vector<double>& values, double value) {
-    const auto at = std::find(values.begin(), values.end(), value);
-    return at == values.end() ? -1 : static_cast<int>(at - values.begin());
-  };
   const size_t n = profile_offsets_px.size();
-  std::vector<double> ks;
-  for (const double k : shifts_px) {
-    if (k > 0.0 && index(shifts_px, -k) >= 0) ks.push_back(k);
-  }
+  const std::vector<double> ks = PairedPositiveOffsets(shifts_px);
   int count = 0;
   for (const EnergyProbeRecord& r : records)
     count += r.depth_shift_energy_a.size() == shifts_px.size();
@@ -250,9 +258,9 @@ std::string ProbeDepthShiftTable(const std::vector<EnergyProbeRecord>& records,
   for (int e = 0; e < 2; ++e) {
     NameCell(out, e == 0 ? name_a : name_b);
     for (const double k : ks) {
-      const int plus = index(shifts_px, k), minus = index(shifts_px, -k);
-      const int front = index(profile_offsets_px, -k);
-      const int behind = index(profile_offsets_px, k);
+      const int plus = IndexOf(shifts_px, k), minus = IndexOf(shifts_px, -k);
+      const int front = IndexOf(profile_offsets_px, -k);
+      const int behind = IndexOf(profile_offsets_px, k);
       std::vector<double> shift, pose;
       for (const EnergyProbeRecord& r : records) {
         const std::vector<double>& shifted =
@@ -281,20 +289,14 @@ std::string ProbeChannelSwapTable(const std::vector<EnergyProbeRecord>& records,
                                   const std::vector<double>& offsets_px,
                                   const std::string& name_a) {
   const size_t n = offsets_px.size();
-  const size_t swaps = CnnEnergy::kNumChannels * kPoseTangentSize * n;
-  std::vector<double> ks;
-  for (const double k : offsets_px) {
-    if (k > 0.0 &&
-        std::find(offsets_px.begin(), offsets_px.end(), -k) != offsets_px.end())
-      ks.push_back(k);
-  }
-  const auto index = [&](double value) {
-    return std::find(offsets_px.begin(), offsets_px.end(), value) -
-           offsets_px.begin();
+  const std::vector<double> ks = PairedPositiveOffsets(offsets_px);
+  const auto has_swaps = [&](const EnergyProbeRecord& r) {
+    return HasProfiles(r, n) &&
+           r.channel_swap_energy_a.size() ==
+               CnnEnergy::kNumChannels * kPoseTangentSize * n;
   };
   int count = 0;
-  for (const EnergyProbeRecord& r : records)
-    count += HasProfiles(r, n) && r.channel_swap_energy_a.size() == swaps;
+  for (const EnergyProbeRecord& r : records) count += has_swaps(r);
   std::ostringstream out;
   out << "channels of " << name_a << ", " << count
       << " instances: mean signed offset of the lowest sample (px) with all "
@@ -324,8 +326,7 @@ std::string ProbeChannelSwapTable(const std::vector<EnergyProbeRecord>& records,
     for (int axis = 0; axis < kPoseTangentSize; ++axis) {
       double sum = 0.0;
       for (const EnergyProbeRecord& r : records) {
-        if (!HasProfiles(r, n) || r.channel_swap_energy_a.size() != swaps)
-          continue;
+        if (!has_swaps(r)) continue;
         sum += DescribeProfile(offsets_px, profile(r, axis)).argmin_offset;
       }
       std::snprintf(line, sizeof(line), " %6.2f",
@@ -336,10 +337,10 @@ std::string ProbeChannelSwapTable(const std::vector<EnergyProbeRecord>& records,
     for (const double k : ks) {
       std::vector<double> asymmetry;
       for (const EnergyProbeRecord& r : records) {
-        if (!HasProfiles(r, n) || r.channel_swap_energy_a.size() != swaps)
-          continue;
+        if (!has_swaps(r)) continue;
         const std::vector<double> tz = profile(r, 5);
-        asymmetry.push_back(tz[index(-k)] - tz[index(k)]);
+        asymmetry.push_back(tz[IndexOf(offsets_px, -k)] -
+                            tz[IndexOf(offsets_px, k)]);
       }
       std::snprintf(line, sizeof(line), " %8.3f", Quantile(asymmetry, 0.5));
       out << line;
