@@ -490,6 +490,26 @@ std::vector<TrainingExample> ShiftableToyExamples(int count, uint64_t seed) {
   return examples;
 }
 
+// The toy network after 4 layer-normalised steps with `pairs` depth pairs
+// at weight 20 (0: without L_D), each chain started at the truth.
+EnergyNetwork DepthRankingTrained(const std::vector<TrainingExample>& examples,
+                                  int pairs, bool move_pose) {
+  TrainerConfig config = ToyConfig("", 12);
+  config.depth_ranking.pairs = pairs;
+  config.depth_ranking.weight = 20.0;
+  config.depth_ranking.move_pose = move_pose;
+  config.step_rule = StepRule::kLayerNormalized;
+  Rng init(8);
+  EnergyNetwork network(TinyArchitecture(), init);
+  network.ScaleOutputLayer(10.0);
+  MaximumLikelihoodTrainer trainer(
+      config, network, examples,
+      [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
+      [] { return Validation{}; });
+  trainer.Run(4);
+  return network;
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, DepthRankingRaisesTheShiftedTruth) {
   // The same steps with and without L_D: with it, the truth scores higher
   // on its observation moved 20-30 mm either way, relative to its own.
@@ -506,22 +526,8 @@ TEST_F(MaximumLikelihoodTrainerTest, DepthRankingRaisesTheShiftedTruth) {
     }
     return sum / (4.0 * examples.size());
   };
-  auto trained = [&](int pairs) {
-    TrainerConfig config = ToyConfig("", 12);
-    config.depth_ranking.pairs = pairs;
-    config.depth_ranking.weight = 20.0;
-    config.step_rule = StepRule::kLayerNormalized;
-    Rng init(8);
-    EnergyNetwork network(TinyArchitecture(), init);
-    network.ScaleOutputLayer(10.0);
-    MaximumLikelihoodTrainer trainer(
-        config, network, examples,
-        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
-        [] { return Validation{}; });
-    trainer.Run(4);
-    return margin(network);
-  };
-  const double without = trained(0), with = trained(4);
+  const double without = margin(DepthRankingTrained(examples, 0, false));
+  const double with = margin(DepthRankingTrained(examples, 4, false));
   std::printf("E(truth | shifted) - E(truth): %.4f without L_D, %.4f with\n",
               without, with);
   EXPECT_GT(with, without + 1e-3);
@@ -549,23 +555,8 @@ TEST_F(MaximumLikelihoodTrainerTest, DepthRankingOfMovedPosesRaisesThem) {
     }
     return sum / (4.0 * examples.size());
   };
-  auto trained = [&](int pairs) {
-    TrainerConfig config = ToyConfig("", 12);
-    config.depth_ranking.pairs = pairs;
-    config.depth_ranking.weight = 20.0;
-    config.depth_ranking.move_pose = true;
-    config.step_rule = StepRule::kLayerNormalized;
-    Rng init(8);
-    EnergyNetwork network(TinyArchitecture(), init);
-    network.ScaleOutputLayer(10.0);
-    MaximumLikelihoodTrainer trainer(
-        config, network, examples,
-        [&](int i, Rng&) { return StartAt(examples[i].ground_truth); },
-        [] { return Validation{}; });
-    trainer.Run(4);
-    return margin(network);
-  };
-  const double without = trained(0), with = trained(4);
+  const double without = margin(DepthRankingTrained(examples, 0, true));
+  const double with = margin(DepthRankingTrained(examples, 4, true));
   std::printf("E(truth moved in z) - E(truth): %.4f without L_D, %.4f with\n",
               without, with);
   EXPECT_GT(with, without + 1e-3);
