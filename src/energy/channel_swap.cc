@@ -10,8 +10,7 @@ std::vector<double> ChannelSwapEnergies(CnnEnergy& energy,
                                         const std::vector<Pose>& poses) {
   constexpr int kChannels = CnnEnergy::kNumChannels;
   const size_t n = poses.size();
-  std::vector<double> energies(kChannels * n, 0.0);
-  if (n == 0) return energies;
+  if (n == 0) return {};
   const CnnInput base = energy.MakeInput(observation, {reference});
   const CnnInput moved = energy.MakeInput(observation, poses);
   const size_t plane = static_cast<size_t>(base.size_px) * base.size_px;
@@ -25,14 +24,7 @@ std::vector<double> ChannelSwapEnergies(CnnEnergy& energy,
       std::copy(source, source + plane, image + c * plane);
     }
   }
-  for (const auto& network : energy.networks()) {
-    const std::vector<double> f = network->Forward(swapped);
-    for (size_t k = 0; k < f.size(); ++k) energies[k] += f[k];
-  }
-  for (double& e : energies) {
-    e /= static_cast<double>(energy.networks().size());
-  }
-  return energies;
+  return energy.NetworkEnergies(swapped);
 }
 
 }  // namespace posesynth

@@ -215,17 +215,21 @@ std::vector<double> CnnEnergy::EvaluateBatch(const Observation& observation,
                                              const std::vector<Pose>& poses) {
   if (poses.empty()) return {};
   cost_.evaluations += static_cast<int64_t>(poses.size());
-  const CnnInput input = MakeInput(observation, poses);
-  std::vector<double> energies(poses.size(), 0.0);
-  for (const std::shared_ptr<EnergyNetwork>& network : networks_) {
-    const std::vector<double> f = network->Forward(input);
-    for (size_t k = 0; k < poses.size(); ++k) energies[k] += f[k];
-  }
-  const double n = static_cast<double>(networks_.size());
-  for (double& energy : energies) energy /= n;
+  std::vector<double> energies = NetworkEnergies(MakeInput(observation, poses));
   // alpha E_B: zeros, without rendering, for the paper's energy.
   const std::vector<double> fixed = BrachmannTerm(observation, poses);
   for (size_t k = 0; k < poses.size(); ++k) energies[k] += fixed[k];
+  return energies;
+}
+
+std::vector<double> CnnEnergy::NetworkEnergies(const CnnInput& input) const {
+  std::vector<double> energies(input.batch, 0.0);
+  for (const std::shared_ptr<EnergyNetwork>& network : networks_) {
+    const std::vector<double> f = network->Forward(input);
+    for (size_t k = 0; k < energies.size(); ++k) energies[k] += f[k];
+  }
+  const double n = static_cast<double>(networks_.size());
+  for (double& energy : energies) energy /= n;
   return energies;
 }
 

@@ -49,6 +49,13 @@ std::vector<Pose> AxisProfilePoses(const Camera& camera, const Pose& center,
   return poses;
 }
 
+std::vector<double> ChannelSwapProfile(const EnergyProbeRecord& record,
+                                       int channel, int axis, size_t n) {
+  const auto first = record.channel_swap_energy_a.begin() +
+                     (channel * kPoseTangentSize + axis) * n;
+  return std::vector<double>(first, first + n);
+}
+
 int CountBelow(double value, const std::vector<double>& energies) {
   return static_cast<int>(std::count_if(energies.begin(), energies.end(),
                                         [&](double e) { return e < value; }));
@@ -307,13 +314,11 @@ std::string ProbeChannelSwapsCsv(const std::vector<EnergyProbeRecord>& records,
       continue;
     for (int c = 0; c < CnnEnergy::kNumChannels; ++c) {
       for (int axis = 0; axis < kPoseTangentSize; ++axis) {
+        const std::vector<double> swaps = ChannelSwapProfile(r, c, axis, n);
         for (size_t k = 0; k < n; ++k) {
           InstanceKey(out, r);
           out << ',' << kCnnChannelNames[c] << ',' << kTangentAxisNames[axis]
-              << ',' << Number(offsets_px[k]) << ','
-              << Number(
-                     r.channel_swap_energy_a[(c * kPoseTangentSize + axis) * n +
-                                             k])
+              << ',' << Number(offsets_px[k]) << ',' << Number(swaps[k])
               << '\n';
         }
       }

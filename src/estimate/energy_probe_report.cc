@@ -318,10 +318,8 @@ std::string ProbeChannelSwapTable(const std::vector<EnergyProbeRecord>& records,
   for (int c = -1; c < CnnEnergy::kNumChannels; ++c) {
     NameCell(out, c < 0 ? "all channels" : kCnnChannelNames[c]);
     const auto profile = [&](const EnergyProbeRecord& r, int axis) {
-      if (c < 0) return AxisProfile(r, 0, axis, n);
-      const auto first =
-          r.channel_swap_energy_a.begin() + (c * kPoseTangentSize + axis) * n;
-      return std::vector<double>(first, first + n);
+      return c < 0 ? AxisProfile(r, 0, axis, n)
+                   : ChannelSwapProfile(r, c, axis, n);
     };
     for (int axis = 0; axis < kPoseTangentSize; ++axis) {
       double sum = 0.0;

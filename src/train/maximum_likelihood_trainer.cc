@@ -175,7 +175,8 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
           !(example.pixel_tangent_steps[5] > 0.0)) {
         throw Error(
             "MaximumLikelihoodTrainer: depth_ranking needs every example's "
-            "make_shifted_input and pixel_tangent_steps");
+            "pixel_tangent_steps and, unless it moves the pose, "
+            "make_shifted_input");
       }
     }
   }
@@ -337,23 +338,27 @@ void MaximumLikelihoodTrainer::AddDepthRanking(const TrainingExample& training,
   // j-th shift of the depth, or of the pose.
   CnnInput input(1 + ranking.pairs, own.channels, own.size_px);
   std::copy(own.Image(0), own.Image(0) + own.ImageSize(), input.Image(0));
-  std::vector<Pose> moved;
+  std::vector<double> shifts_mm;
   for (int j = 0; j < ranking.pairs; ++j) {
     const double sign = rng.Uniform() < 0.5 ? -1.0 : 1.0;
     const double shift_px = sign * ranking.max_shift_px * (1.0 - rng.Uniform());
-    const double shift_mm = shift_px * training.pixel_tangent_steps[5];
-    if (ranking.move_pose) {
+    shifts_mm.push_back(shift_px * training.pixel_tangent_steps[5]);
+  }
+  if (ranking.move_pose) {
+    std::vector<Pose> moved;
+    for (const double shift_mm : shifts_mm) {
       moved.emplace_back(training.ground_truth.rotation(),
                          training.ground_truth.translation_mm() +
                              Eigen::Vector3d(0.0, 0.0, shift_mm));
-      continue;
     }
-    const CnnInput shifted = training.make_shifted_input(truth, shift_mm);
-    std::copy(shifted.values.begin(), shifted.values.end(), input.Image(1 + j));
-  }
-  if (ranking.move_pose) {
     const CnnInput shifted = training.make_input(moved);
     std::copy(shifted.values.begin(), shifted.values.end(), input.Image(1));
+  } else {
+    for (int j = 0; j < ranking.pairs; ++j) {
+      const CnnInput shifted = training.make_shifted_input(truth, shifts_mm[j]);
+      std::copy(shifted.values.begin(), shifted.values.end(),
+                input.Image(1 + j));
+    }
   }
   const std::vector<double> f = network_.Forward(input);
   std::vector<double> weights(input.batch, 0.0);

@@ -109,7 +109,7 @@ TEST_F(ChannelSwapTest, TheReferenceItselfGivesItsEnergyInEveryChannel) {
   for (const double g : swapped) EXPECT_NEAR(g, f, 1e-5 * (1.0 + std::abs(f)));
   EXPECT_TRUE(
       ChannelSwapEnergies(energy, frame_.observation(), frame_.truth, {})
-          .size() == 0);
+          .empty());
 }
 
 }  // namespace

@@ -86,6 +86,11 @@ class CnnEnergy : public Energy {
   CnnInput MakeInput(const Observation& observation,
                      const std::vector<Pose>& poses);
 
+  // The networks' part of the energy on given inputs (MakeInput's, or made
+  // from them): 1/n sum_i f_i(x; theta_i) per batch entry, without the
+  // alpha E_B of residual weights.
+  std::vector<double> NetworkEnergies(const CnnInput& input) const;
+
   // alpha E_B(H) of each pose (one Brachmann render each; alpha the mean of
   // the networks'): the part of the residual energy that training leaves
   // fixed; zeros for the paper's energy (alpha = 0), without rendering.

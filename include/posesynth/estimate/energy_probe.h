@@ -92,6 +92,11 @@ struct EnergyProbeRecord {
   std::vector<double> channel_swap_energy_a;
 };
 
+// E_a's channel swaps of channel c along `axis` (n offsets) from a record
+// that holds them.
+std::vector<double> ChannelSwapProfile(const EnergyProbeRecord& record,
+                                       int channel, int axis, size_t n);
+
 struct EnergyProbeOptions {
   int path_points = 11;                    // t = 0, 0.1, ..., 1
   std::vector<double> profile_offsets_px;  // empty: no profiles
