@@ -73,7 +73,8 @@ DEFINE_int32(inlier_window_px,
              "mask window for the inlier search, px");
 // Energy.
 DEFINE_string(energy, "brachmann",
-              "energy (brachmann, cnn; posesynth_estimate also takes oracle: "
+              "energy (brachmann, cnn, consensus; posesynth_estimate also "
+              "takes oracle: "
               "the truth's error, a diagnostic of the search's ceiling)");
 DEFINE_double(brachmann_depth_weight,
               posesynth::flag_defaults::kBrachmann.depth_weight,
@@ -109,6 +110,15 @@ DEFINE_string(cnn_precision, "fp32",
               "arithmetic of the network, fp32 or bf16 (the convolutions "
               "C2..C4 in bfloat16; needs a CPU with AVX512-BF16; "
               "docs/performance.md); training and tuning stay fp32");
+DEFINE_double(consensus_weight, 0.0,
+              "w > 0: the energy becomes E + w C, C the share of the "
+              "forest's evidence the pose leaves unexplained "
+              "(energy/consensus_energy.h; docs/cnn_energy_probe.md)");
+DEFINE_double(consensus_inlier_mm, posesynth::ConsensusEnergyConfig().inlier_mm,
+              "consensus: distance at which a correspondence stops counting, "
+              "mm");
+DEFINE_int32(consensus_stride_px, posesynth::ConsensusEnergyConfig().stride_px,
+             "consensus: the evidence is read on every n-th pixel");
 DEFINE_string(search_energy, "",
               "energy of the search (hypotheses, refinement); --energy then "
               "only chooses among the refined candidates (empty: --energy "
@@ -186,6 +196,9 @@ inline EnergyFactoryConfig EnergyConfigFromFlags() {
   config.cnn.max_triangles = FLAGS_energy_max_triangles;
   // The same E_B in a residual CNN energy as on its own.
   config.cnn.brachmann = b;
+  config.consensus.inlier_mm = FLAGS_consensus_inlier_mm;
+  config.consensus.stride_px = FLAGS_consensus_stride_px;
+  config.consensus_weight = FLAGS_consensus_weight;
   return config;
 }
 

@@ -145,6 +145,9 @@ int Run(const std::optional<ModelBundle>& bundle) {
   // --energy=oracle, a diagnostic: the truth's error as the energy
   // (OracleEnergy), the ceiling of every energy on the same search.
   const bool oracle = FLAGS_energy == "oracle";
+  if (oracle && FLAGS_consensus_weight != 0.0) {
+    throw Error("--energy=oracle takes no --consensus_weight");
+  }
   std::map<int, PoseErrors> truth_errors;
   if (oracle) {
     for (int obj_id : obj_ids) {

@@ -1,5 +1,6 @@
 #include "posesynth/energy/energy_factory.h"
 
+#include <cmath>
 #include <utility>
 
 #include "posesynth/core/comma_list.h"
@@ -7,9 +8,10 @@
 #include "posesynth/energy/mean_energy.h"
 
 namespace posesynth {
+namespace {
 
-std::unique_ptr<Energy> MakeEnergy(const std::string& name,
-                                   const EnergyFactoryConfig& config) {
+std::unique_ptr<Energy> MakeNamedEnergy(const std::string& name,
+                                        const EnergyFactoryConfig& config) {
   if (name == "brachmann") {
     return std::make_unique<BrachmannEnergy>(config.brachmann);
   }
@@ -40,6 +42,9 @@ std::unique_ptr<Energy> MakeEnergy(const std::string& name,
     }
     return std::make_unique<MeanEnergy>(std::move(experts));
   }
+  if (name == "consensus") {
+    return std::make_unique<ConsensusEnergy>(config.consensus);
+  }
   std::string known;
   for (const std::string& energy : EnergyNames()) {
     known += (known.empty() ? "" : ", ") + energy;
@@ -47,6 +52,26 @@ std::unique_ptr<Energy> MakeEnergy(const std::string& name,
   throw Error("unknown energy '" + name + "' (known: " + known + ")");
 }
 
-std::vector<std::string> EnergyNames() { return {"brachmann", "cnn"}; }
+}  // namespace
+
+std::unique_ptr<Energy> MakeEnergy(const std::string& name,
+                                   const EnergyFactoryConfig& config) {
+  const double weight = config.consensus_weight;
+  if (!std::isfinite(weight) || weight < 0.0) {
+    throw Error("the consensus weight " + std::to_string(weight) +
+                " is not a finite number >= 0");
+  }
+  std::unique_ptr<Energy> energy = MakeNamedEnergy(name, config);
+  if (weight == 0.0 || name == "consensus") return energy;
+  std::vector<std::unique_ptr<Energy>> terms;
+  terms.push_back(std::move(energy));
+  terms.push_back(std::make_unique<ConsensusEnergy>(config.consensus));
+  return std::make_unique<MeanEnergy>(std::move(terms),
+                                      std::vector<double>{1.0, weight});
+}
+
+std::vector<std::string> EnergyNames() {
+  return {"brachmann", "cnn", "consensus"};
+}
 
 }  // namespace posesynth

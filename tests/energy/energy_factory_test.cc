@@ -3,18 +3,23 @@
 // is refused where this machine cannot run it (EnergyNetwork::
 // BFloat16Supported). Several comma-separated weights files make one
 // CnnEnergy of all the networks where they take one input, else a
-// MeanEnergy; an empty name among them is refused.
+// MeanEnergy; an empty name among them is refused. "consensus" is the
+// ConsensusEnergy; a consensus weight w makes any other energy E + w C, and
+// a negative or non-finite weight is refused.
 #include "posesynth/energy/energy_factory.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "posesynth/core/error.h"
 #include "posesynth/energy/mean_energy.h"
+#include "synthetic_frame_testing.h"
 
 namespace posesynth {
 namespace {
@@ -89,6 +94,46 @@ TEST(EnergyFactoryTest, RefusesAnEmptyNameAmongTheWeightsFiles) {
           std::string(error.what()),
           "energy 'cnn': an empty name in the weights files '" + files + "'");
     }
+  }
+}
+
+TEST(EnergyFactoryTest, ConsensusWeightAddsTheConsensusToTheEnergy) {
+  testing::SyntheticFrameOptions options;
+  options.outlier_fraction = 0.3;
+  const testing::SyntheticFrame frame = testing::MakeSyntheticFrame(options);
+  Rng rng(2);
+  const Pose pose = testing::PerturbedPose(frame.truth, 3.0, 8.0, &rng);
+  EnergyFactoryConfig config;
+  const std::unique_ptr<Energy> consensus = MakeEnergy("consensus", config);
+  ASSERT_NE(dynamic_cast<const ConsensusEnergy*>(consensus.get()), nullptr);
+  const double c = consensus->Evaluate(frame.observation(), pose);
+  const double e_b =
+      MakeEnergy("brachmann", config)->Evaluate(frame.observation(), pose);
+  EXPECT_GT(c, 0.0);
+
+  config.consensus_weight = 2.5;
+  EXPECT_NEAR(
+      MakeEnergy("brachmann", config)->Evaluate(frame.observation(), pose),
+      e_b + 2.5 * c, 1e-9);
+  // The consensus itself is not added to itself.
+  EXPECT_EQ(
+      MakeEnergy("consensus", config)->Evaluate(frame.observation(), pose), c);
+  for (double bad : {-1.0, std::nan("")}) {
+    config.consensus_weight = bad;
+    EXPECT_THROW(MakeEnergy("brachmann", config), Error) << bad;
+  }
+}
+
+TEST(EnergyFactoryTest, NamesTheConsensusAmongTheKnownEnergies) {
+  const std::vector<std::string> names = EnergyNames();
+  EXPECT_NE(std::find(names.begin(), names.end(), "consensus"), names.end());
+  try {
+    MakeEnergy("nonsense", EnergyFactoryConfig());
+    ADD_FAILURE() << "an unknown energy was made";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("brachmann, cnn, consensus"),
+              std::string::npos)
+        << error.what();
   }
 }
 

@@ -1,9 +1,11 @@
 // MeanEnergy: the mean of its experts' energies, pose by pose and in a
-// batch, at the sum of their costs; refused without experts.
+// batch, at the sum of their costs, or their sum with given weights;
+// refused without experts, with a null one and with weights that do not fit.
 #include "posesynth/energy/mean_energy.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -59,6 +61,29 @@ TEST(MeanEnergyTest, CostsWhatItsExpertsCost) {
   energy.ResetCost();
   energy.Evaluate(observation, AtX(0.0));
   EXPECT_EQ(energy.cost().evaluations, 2);
+}
+
+TEST(MeanEnergyTest, WithWeightsIsTheWeightedSumOfItsExperts) {
+  std::vector<std::unique_ptr<Energy>> experts;
+  experts.push_back(std::make_unique<LinearEnergy>(1.0, 0.0));
+  experts.push_back(std::make_unique<LinearEnergy>(-3.0, 10.0));
+  MeanEnergy energy(std::move(experts), {1.0, 0.5});
+  const Observation observation;
+  // x + 0.5 (-3x + 10) = 5 - 0.5 x.
+  EXPECT_DOUBLE_EQ(energy.Evaluate(observation, AtX(2.0)), 4.0);
+  EXPECT_EQ(energy.EvaluateBatch(observation, {AtX(0.0), AtX(4.0)}),
+            (std::vector<double>{5.0, 3.0}));
+}
+
+TEST(MeanEnergyTest, RefusesWeightsThatDoNotFitItsExperts) {
+  for (const std::vector<double>& weights : std::vector<std::vector<double>>{
+           {1.0}, {1.0, 1.0, 1.0}, {1.0, -0.5}, {1.0, std::nan("")}}) {
+    std::vector<std::unique_ptr<Energy>> experts;
+    experts.push_back(std::make_unique<LinearEnergy>(1.0, 0.0));
+    experts.push_back(std::make_unique<LinearEnergy>(1.0, 0.0));
+    EXPECT_THROW(MeanEnergy(std::move(experts), weights), Error)
+        << weights.size() << " weights, the last " << weights.back();
+  }
 }
 
 TEST(MeanEnergyTest, RefusesNoExpertsAndANullOne) {

@@ -13,11 +13,18 @@ namespace posesynth {
 // the geometric mean of the experts' densities: a pose scores low only
 // where the experts agree that it explains the observation. For networks
 // trained alike whose errors differ (docs/cnn_energy.md, "Two networks as
-// one energy"). Its cost is the sum of the experts' costs.
+// one energy"). With weights w_i, E(H) = sum_i w_i E_i(H): a product of
+// experts whose densities enter with the exponents w_i (an energy plus a
+// weighted term, such as the consensus of consensus_energy.h). Its cost is
+// the sum of the experts' costs.
 class MeanEnergy : public Energy {
  public:
   // Throws posesynth::Error without experts or with a null one.
   explicit MeanEnergy(std::vector<std::unique_ptr<Energy>> experts);
+  // The weighted sum. Throws posesynth::Error as above, and unless there is
+  // one finite weight >= 0 per expert.
+  MeanEnergy(std::vector<std::unique_ptr<Energy>> experts,
+             std::vector<double> weights);
 
   double Evaluate(const Observation& observation, const Pose& pose) override;
   std::vector<double> EvaluateBatch(const Observation& observation,
@@ -32,6 +39,7 @@ class MeanEnergy : public Energy {
   void CollectCost();
 
   std::vector<std::unique_ptr<Energy>> experts_;
+  std::vector<double> weights_;
   std::vector<EnergyCost> collected_;  // the experts' costs at the last call
 };
 
