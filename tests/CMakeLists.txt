@@ -66,7 +66,11 @@ foreach(dir ${test_dirs})
       POSESYNTH_BINARY_DIR="${PROJECT_BINARY_DIR}"
       POSESYNTH_MAKE_TEST_DATA="$<TARGET_FILE:posesynth_make_test_data>")
   # Labelled by module: ctest -L '^(core|io)$' runs those modules' tests.
-  set(properties LABELS ${module})
+  # ::testing::TempDir() is the build tree's tests/tmp, not the user's /tmp.
+  set(test_tmpdir ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+  file(MAKE_DIRECTORY ${test_tmpdir})
+  set(properties LABELS ${module} ENVIRONMENT_MODIFICATION
+      TEST_TMPDIR=set:${test_tmpdir})
   if(${module}_data IN_LIST POSESYNTH_TEST_DATA_FIXTURES)
     add_dependencies(${target} posesynth_make_test_data)
     list(APPEND properties FIXTURES_REQUIRED ${module}_data ENVIRONMENT

@@ -144,12 +144,20 @@ class MaximumLikelihoodTrainerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { ConfigureAllocatorForTorch(2); }
 
+  // A fresh path in the test's temporary folder, removed after the test.
   std::string TempPath(const std::string& name) {
     const std::string path =
         ::testing::TempDir() + "/" + name + "_" + std::to_string(getpid());
     std::remove(path.c_str());
+    temp_paths_.push_back(path);
     return path;
   }
+  void TearDown() override {
+    for (const std::string& path : temp_paths_) std::remove(path.c_str());
+  }
+
+ private:
+  std::vector<std::string> temp_paths_;
 };
 
 TEST_F(MaximumLikelihoodTrainerTest, BatchWeightsMergeRepeatedSamples) {

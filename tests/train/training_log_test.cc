@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -55,6 +56,7 @@ TEST(TrainingLogTest, CsvHasOneRowPerStepAndEmptyUnvalidatedCells) {
             "0,0,0.25,,,,,,3\n"
             "1,1,2.5,2,0.25,0.1,40,50,0.5,0,0,0,0,0.125,1,2,3,4,5,6,7,0.5,0,0,"
             "0,0,0,0.25,0.75,120,35,4.5,12,3\n");
+  std::remove(path.c_str());
 }
 
 TEST(TrainingLogTest, PlotIsAReadablePng) {
@@ -76,6 +78,7 @@ TEST(TrainingLogTest, PlotIsAReadablePng) {
               254.0)
         << panel;
   }
+  std::remove(path.c_str());
 }
 
 }  // namespace
