@@ -6,6 +6,7 @@
 
 #include <gflags/gflags.h>
 
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -196,6 +197,12 @@ inline EnergyFactoryConfig EnergyConfigFromFlags() {
   config.cnn.max_triangles = FLAGS_energy_max_triangles;
   // The same E_B in a residual CNN energy as on its own.
   config.cnn.brachmann = b;
+  if (!std::isfinite(FLAGS_consensus_weight) || FLAGS_consensus_weight < 0.0 ||
+      !(FLAGS_consensus_inlier_mm > 0.0) || FLAGS_consensus_stride_px < 1) {
+    throw Error(
+        "--consensus_weight must be a finite number >= 0, "
+        "--consensus_inlier_mm > 0 and --consensus_stride_px >= 1");
+  }
   config.consensus.inlier_mm = FLAGS_consensus_inlier_mm;
   config.consensus.stride_px = FLAGS_consensus_stride_px;
   config.consensus_weight = FLAGS_consensus_weight;

@@ -141,6 +141,32 @@ TEST_F(EstimateAppTest, TheOracleChoosesTheHypothesisNearestTheTruth) {
   }
 }
 
+// --energy=consensus scores by the unexplained share C in [0, 1];
+// --consensus_weight=w by E_B + w C >= 0 + E_B, so on the same hypotheses
+// (same seed) its lowest energy is no lower than E_B's own.
+TEST_F(EstimateAppTest, TheConsensusScoresAloneAndAddedToTheEnergy) {
+  const std::string flags = Flags() + " --refinement=none --threads=1";
+  const std::string log = *dir_ + "/consensus_log.txt";
+  const auto run = [&](const std::string& more, const std::string& name) {
+    EXPECT_EQ(RunApp(flags + more + " --output=" + *dir_ + "/" + name, log), 0)
+        << ReadText(log);
+    return ReadBopResults(*dir_ + "/" + name);
+  };
+  const std::vector<PoseEstimate> brachmann = run("", "b.csv");
+  const std::vector<PoseEstimate> consensus =
+      run(" --energy=consensus", "c.csv");
+  const std::vector<PoseEstimate> both = run(" --consensus_weight=2", "bc.csv");
+  ASSERT_FALSE(brachmann.empty());
+  ASSERT_EQ(consensus.size(), brachmann.size());
+  ASSERT_EQ(both.size(), brachmann.size());
+  for (size_t k = 0; k < brachmann.size(); ++k) {
+    EXPECT_GE(-consensus[k].score, 0.0);
+    EXPECT_LE(-consensus[k].score, 1.0);
+    EXPECT_GE(-both[k].score, -brachmann[k].score - 1e-9);
+  }
+  EXPECT_NE(ReadText(log).find("--consensus_weight=2"), std::string::npos);
+}
+
 TEST_F(EstimateAppTest, ShardsConcatenateToTheSingleRun) {
   // Frame k draws from Rng(seed).Fork(k), whatever the shard and thread.
   const std::string log = *dir_ + "/shard_log.txt";
@@ -340,6 +366,15 @@ TEST_F(EstimateAppTest, BadInputsAreNamedAndExitWithOne) {
        " --refinement=inlier+ceres --ceres_fixed_axes=tz,depth",
        "--ceres_fixed_axes: tangent axis 'depth' is not one of rx, ry, rz, "
        "tx, ty, tz"},
+      {"negative_consensus_weight", nullptr, " --consensus_weight=-1",
+       "--consensus_weight must be a finite number >= 0"},
+      {"consensus_stride_zero", nullptr,
+       " --consensus_weight=1 --consensus_stride_px=0",
+       "--consensus_weight must be a finite number >= 0, "
+       "--consensus_inlier_mm > 0 and --consensus_stride_px >= 1"},
+      {"oracle_with_consensus", nullptr,
+       " --energy=oracle --consensus_weight=1",
+       "--energy=oracle takes no --consensus_weight"},
       {"truncated_cnn_weights",
        [&](const std::string& root, const std::string&) {
          std::ofstream(root + "/weights.pscnn") << "PSCNNWTS";
