@@ -326,6 +326,11 @@ EnergyFactoryConfig ModelBundle::EnergyConfig() const {
         std::stoi(Setting("brachmann_window_px", std::to_string(b.window_px)));
     b.max_triangles = std::stoi(
         Setting("energy_max_triangles", std::to_string(b.max_triangles)));
+    config.consensus_weight = real("consensus_weight", config.consensus_weight);
+    config.consensus.inlier_mm =
+        real("consensus_inlier_mm", config.consensus.inlier_mm);
+    config.consensus.stride_px = std::stoi(Setting(
+        "consensus_stride_px", std::to_string(config.consensus.stride_px)));
   } catch (const std::exception&) {
     throw Error(root_ + "/" + manifest_.flagfile +
                 ": a setting of the energy is not a number");

@@ -33,7 +33,8 @@ class ModelBundleTest : public ::testing::Test {
     std::ofstream(root_ + "/bundle.flags")
         << "# comment\n--forest=forest.bin\n--cnn_weights=cnn.pscnn\n"
            "--energy=cnn\n--num_hypotheses=77\n--preemptive_keep=40\n"
-           "--inlier_threshold_mm=12.5\n--brachmann_depth_threshold_mm=33\n";
+           "--inlier_threshold_mm=12.5\n--brachmann_depth_threshold_mm=33\n"
+           "--consensus_weight=4\n";
     manifest_.objects = {{3, "mug", 120.0}};
     manifest_.forest_file = "forest.bin";
     manifest_.cnn_weight_files = {"cnn.pscnn"};
@@ -83,6 +84,8 @@ TEST_F(ModelBundleTest, LoadsFilesSettingsAndManifest) {
             0);
   const EnergyFactoryConfig energy = bundle.EnergyConfig();
   EXPECT_DOUBLE_EQ(energy.brachmann.depth_threshold_mm, 33.0);
+  EXPECT_DOUBLE_EQ(energy.consensus_weight, 4.0);
+  EXPECT_EQ(energy.consensus.stride_px, ConsensusEnergyConfig().stride_px);
   EXPECT_EQ(energy.cnn.weights_path, root_ + "/cnn.pscnn");
   EXPECT_NO_THROW(bundle.RequireObjects({3}));
 }
