@@ -142,8 +142,8 @@ TEST_F(EstimateAppTest, TheOracleChoosesTheHypothesisNearestTheTruth) {
 }
 
 // --energy=consensus scores by the unexplained share C in [0, 1];
-// --consensus_weight=w by E_B + w C >= 0 + E_B, so on the same hypotheses
-// (same seed) its lowest energy is no lower than E_B's own.
+// --consensus_weight=w by E_B + w C, so on the same hypotheses (same seed)
+// its lowest energy lies above E_B's own (C > 0 wherever depth is noisy).
 TEST_F(EstimateAppTest, TheConsensusScoresAloneAndAddedToTheEnergy) {
   const std::string flags = Flags() + " --refinement=none --threads=1";
   const std::string log = *dir_ + "/consensus_log.txt";
@@ -162,7 +162,7 @@ TEST_F(EstimateAppTest, TheConsensusScoresAloneAndAddedToTheEnergy) {
   for (size_t k = 0; k < brachmann.size(); ++k) {
     EXPECT_GE(-consensus[k].score, 0.0);
     EXPECT_LE(-consensus[k].score, 1.0);
-    EXPECT_GE(-both[k].score, -brachmann[k].score - 1e-9);
+    EXPECT_GT(-both[k].score, -brachmann[k].score);
   }
   EXPECT_NE(ReadText(log).find("--consensus_weight=2"), std::string::npos);
 }

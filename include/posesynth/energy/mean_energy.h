@@ -21,8 +21,8 @@ class MeanEnergy : public Energy {
  public:
   // Throws posesynth::Error without experts or with a null one.
   explicit MeanEnergy(std::vector<std::unique_ptr<Energy>> experts);
-  // The weighted sum. Throws posesynth::Error as above, and unless there is
-  // one finite weight >= 0 per expert.
+  // The weighted sum (no weights: the mean). Throws posesynth::Error as
+  // above, and unless there is one finite weight >= 0 per expert.
   MeanEnergy(std::vector<std::unique_ptr<Energy>> experts,
              std::vector<double> weights);
 
