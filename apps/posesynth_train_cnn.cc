@@ -81,6 +81,12 @@ DEFINE_double(cnn_brachmann_weight, 0.0,
               "the weights; docs/cnn_energy.md); 0: the paper's energy, f");
 DEFINE_int32(cnn_steps, posesynth::flag_defaults::kTrainer.num_steps,
              "SGD steps");
+DEFINE_int32(cnn_average_from_step,
+             posesynth::flag_defaults::kTrainer.average_from_step,
+             "after this many steps, keep the mean of the weights of every "
+             "later step, validate it and save it (posesynth's; "
+             "docs/cnn_energy_probe.md); -1: the weights themselves (the "
+             "paper)");
 DEFINE_int32(cnn_validation_interval,
              posesynth::flag_defaults::kTrainer.validation_interval,
              "validate after every n steps");
@@ -313,6 +319,7 @@ int Run() {
                                 FLAGS_cnn_truth_spread_translation_mm};
   config.num_steps = FLAGS_cnn_steps;
   config.validation_interval = FLAGS_cnn_validation_interval;
+  config.average_from_step = FLAGS_cnn_average_from_step;
   config.checkpoint_path = out + "checkpoint.pstrain";
   MaximumLikelihoodTrainer trainer(config, *network, examples,
                                    chain_starts.Initializer(), validator);
@@ -351,10 +358,11 @@ int Run() {
       });
   WriteTrainingLogCsv(out + "training_log.csv", state.log);
   WriteTrainingLogPlot(out + "training_log.png", state.log);
-  // The best weights on validation; a run that never validated (fewer
-  // steps than --cnn_validation_interval) keeps its final weights.
+  // The best weights on validation (of the averaged ones, with
+  // --cnn_average_from_step); a run that never validated them (fewer steps
+  // than --cnn_validation_interval) keeps its final (averaged) weights.
   const bool validated = state.best_step >= 0;
-  network->SetParameters(validated ? state.best_parameters : state.parameters);
+  network->SetParameters(ResultParameters(state));
   network->Save(out + "cnn_weights.pscnn");
   char best[96];
   if (validated) {
@@ -364,6 +372,12 @@ int Run() {
     std::snprintf(best, sizeof(best), "none: no validation ran");
   }
 
+  const std::string what_was_saved =
+      validated ? ""
+      : state.num_averaged > 0
+          ? " (the mean of the last " + std::to_string(state.num_averaged) +
+                " steps' weights)"
+          : " (the final weights)";
   double acceptance = 0.0, seconds = 0.0;
   for (const TrainingLogRow& row : state.log) {
     acceptance += row.acceptance_rate / state.log.size();
@@ -375,8 +389,7 @@ int Run() {
       "mean acceptance rate", acceptance, "seconds per step",
       state.log.empty() ? 0.0 : seconds / state.log.size(),
       "chains started at truth", chain_starts.num_started_at_truth(), "weights",
-      (out + "cnn_weights.pscnn").c_str(),
-      validated ? "" : " (the final weights)");
+      (out + "cnn_weights.pscnn").c_str(), what_was_saved.c_str());
   return 0;
 }
 

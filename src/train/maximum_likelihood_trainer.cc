@@ -16,6 +16,20 @@
 namespace posesynth {
 namespace {
 
+// The running mean over n + 1 weight vectors from the mean of n, in place.
+void AddToAverage(const std::vector<float>& parameters,
+                  std::vector<float>& average, int& count) {
+  ++count;
+  if (count == 1) {
+    average = parameters;
+    return;
+  }
+  const float share = 1.0f / static_cast<float>(count);
+  for (size_t i = 0; i < average.size(); ++i) {
+    average[i] += (parameters[i] - average[i]) * share;
+  }
+}
+
 bool SamePose(const Pose& a, const Pose& b) {
   return a.rotation() == b.rotation() &&
          a.translation_mm() == b.translation_mm();
@@ -143,6 +157,11 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
       sampler_(config.metropolis) {
   config.schedule.Validate();
   if (examples_.empty()) throw Error("MaximumLikelihoodTrainer: no examples");
+  if (config.average_from_step < -1) {
+    throw Error(
+        "MaximumLikelihoodTrainer: average_from_step must be >= 0, or -1 for "
+        "no average");
+  }
   if (config.search_negatives < 0 || config.search_positives < 0) {
     throw Error(
         "MaximumLikelihoodTrainer: search_negatives and search_positives "
@@ -406,14 +425,24 @@ TrainingState MaximumLikelihoodTrainer::Run(
     TrainingLogRow row = Step(state.step, example, rng);
     ++state.step;
     state.parameters = network_.Parameters();
+    const bool averaging = config_.average_from_step >= 0;
+    if (averaging && state.step > config_.average_from_step) {
+      AddToAverage(state.parameters, state.averaged_parameters,
+                   state.num_averaged);
+    }
     if (state.step % config_.validation_interval == 0) {
+      const bool validate_average = state.num_averaged > 0;
+      if (validate_average) network_.SetParameters(state.averaged_parameters);
       const Validation validation = validator_();
+      if (validate_average) network_.SetParameters(state.parameters);
       row.validation_accuracy = validation.accuracy_percent;
       row.validation_instances = validation.instances;
-      if (row.validation_accuracy > state.best_accuracy) {
+      if ((!averaging || validate_average) &&
+          row.validation_accuracy > state.best_accuracy) {
         state.best_accuracy = row.validation_accuracy;
         state.best_step = state.step;
-        state.best_parameters = state.parameters;
+        state.best_parameters =
+            validate_average ? state.averaged_parameters : state.parameters;
       }
     }
     row.seconds =

@@ -15,8 +15,8 @@ constexpr char kMagic[8] = {'P', 'S', 'T', 'R', 'A', 'I', 'N', 'C'};
 constexpr char kEndMark[5] = {'P', 'S', 'E', 'N', 'D'};
 // Version 2 added the minimum sample energy, validation instances and the
 // per-layer diagnostics, 3 the search's truth share, 4 the chain's distances
-// from the truth.
-constexpr uint32_t kVersion = 4;
+// from the truth, 5 the average of the iterates.
+constexpr uint32_t kVersion = 5;
 constexpr uint32_t kMaxLayerValues = 64;
 constexpr uint32_t kMaxRows = 1u << 24;
 constexpr uint32_t kMaxRngStateBytes = 1u << 16;
@@ -52,6 +52,12 @@ std::vector<double> GetValues(std::istream& in, const std::string& path) {
 
 }  // namespace
 
+const std::vector<float>& ResultParameters(const TrainingState& state) {
+  if (state.best_step >= 0) return state.best_parameters;
+  if (state.num_averaged > 0) return state.averaged_parameters;
+  return state.parameters;
+}
+
 void WriteCheckpoint(const std::string& path, const TrainingState& state) {
   std::ostringstream out;
   out.write(kMagic, sizeof(kMagic));
@@ -82,6 +88,10 @@ void WriteCheckpoint(const std::string& path, const TrainingState& state) {
   }
   WriteWeights(out, {state.header, state.parameters});
   WriteWeights(out, {state.header, state.best_parameters});
+  Put(out, static_cast<int32_t>(state.num_averaged));
+  if (state.num_averaged > 0) {
+    WriteWeights(out, {state.header, state.averaged_parameters});
+  }
   out.write(kEndMark, sizeof(kEndMark));
   WriteFileAtomically(path, out.str());
 }
@@ -157,6 +167,22 @@ TrainingState ReadCheckpoint(const std::string& path) {
   state.header = current.header;
   state.parameters = std::move(current.parameters);
   state.best_parameters = std::move(best.parameters);
+  if (version >= 5) {
+    state.num_averaged = Get<int32_t>(in, path, "average count");
+    if (state.num_averaged < 0 || state.num_averaged > state.step) {
+      throw Error(
+          path + ": an average of " + std::to_string(state.num_averaged) +
+          " steps for a checkpoint at step " + std::to_string(state.step));
+    }
+    if (state.num_averaged > 0) {
+      WeightsBlock average = ReadWeights(in, path);
+      if (average.header.architecture != current.header.architecture) {
+        throw Error(path +
+                    ": averaged and current weights differ in architecture");
+      }
+      state.averaged_parameters = std::move(average.parameters);
+    }
+  }
   char end[sizeof(kEndMark)];
   if (!in.read(end, sizeof(end)) ||
       std::memcmp(end, kEndMark, sizeof(kEndMark)) != 0) {

@@ -887,5 +887,145 @@ TEST_F(MaximumLikelihoodTrainerTest, ResumedRunEqualsUninterruptedRun) {
   EXPECT_FALSE(std::ifstream(path + ".partial").good());
 }
 
+// Runs the toy training for 6 steps, validating after every 2nd, and
+// records the weights after each step and the weights each validation saw.
+struct AveragedToyRun {
+  TrainingState state;
+  std::vector<std::vector<float>> after_step;
+  std::vector<std::vector<float>> validated;
+};
+AveragedToyRun RunAveragedToy(int average_from_step) {
+  const std::vector<TrainingExample> examples = ToyExamples(3, 21);
+  Rng init(4);
+  EnergyNetwork network(TinyArchitecture(), init);
+  network.ScaleOutputLayer(10.0);
+  TrainerConfig config = ToyConfig("", 6);
+  config.average_from_step = average_from_step;
+  AveragedToyRun run;
+  MaximumLikelihoodTrainer trainer(
+      config, network, examples,
+      [&](int i, Rng& r) {
+        return StartAt(Perturbed(examples[i].ground_truth, 0.05, 2.0, r));
+      },
+      [&]() {
+        run.validated.push_back(network.Parameters());
+        // A different accuracy at each validation, highest at the second.
+        const double accuracy[] = {10.0, 30.0, 20.0};
+        return Validation{accuracy[run.validated.size() - 1], 4};
+      });
+  run.state = trainer.Run(42, -1, [&](const TrainingLogRow&) {
+    run.after_step.push_back(network.Parameters());
+  });
+  return run;
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, AverageIsTheMeanOfTheLaterIterates) {
+  const AveragedToyRun run = RunAveragedToy(2);
+  ASSERT_EQ(run.after_step.size(), 6u);
+  EXPECT_EQ(run.state.num_averaged, 4);
+  const std::vector<float>& average = run.state.averaged_parameters;
+  ASSERT_EQ(average.size(), run.after_step[0].size());
+  double largest_step = 0.0;
+  for (size_t i = 0; i < average.size(); ++i) {
+    double mean = 0.0;
+    for (int s = 2; s < 6; ++s) mean += run.after_step[s][i] / 4.0;
+    EXPECT_NEAR(average[i], mean, 1e-6 * (1.0 + std::abs(mean))) << i;
+    largest_step = std::max(
+        largest_step, std::abs(double{run.after_step[5][i]} - average[i]));
+  }
+  // The weights moved: the mean differs from the last iterate.
+  EXPECT_GT(largest_step, 1e-4);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, AveragingLeavesTheTrainingAsItWas) {
+  const AveragedToyRun plain = RunAveragedToy(-1);
+  const AveragedToyRun averaged = RunAveragedToy(2);
+  EXPECT_EQ(plain.state.num_averaged, 0);
+  EXPECT_TRUE(plain.state.averaged_parameters.empty());
+  // The same steps bit for bit: validating the average puts the current
+  // weights back.
+  EXPECT_EQ(averaged.after_step, plain.after_step);
+  EXPECT_EQ(averaged.state.parameters, plain.state.parameters);
+  EXPECT_EQ(averaged.state.rng_state, plain.state.rng_state);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, ValidationScoresAndKeepsTheAverage) {
+  const AveragedToyRun plain = RunAveragedToy(-1);
+  const AveragedToyRun run = RunAveragedToy(0);
+  ASSERT_EQ(run.validated.size(), 3u);  // after steps 2, 4, 6
+  // Without averaging each validation sees the current weights, and the
+  // best (30% at step 4) is the weights after step 4.
+  EXPECT_EQ(plain.validated[1], plain.after_step[3]);
+  EXPECT_EQ(plain.state.best_step, 4);
+  EXPECT_EQ(plain.state.best_parameters, plain.after_step[3]);
+  // With averaging from step 0 each sees the mean of the steps before it,
+  // never the current weights, and the best kept is that mean.
+  for (size_t v = 0; v < 3; ++v) {
+    EXPECT_NE(run.validated[v], run.after_step[2 * v + 1]) << v;
+  }
+  EXPECT_EQ(run.validated[2], run.state.averaged_parameters);
+  EXPECT_EQ(run.state.best_step, 4);
+  EXPECT_EQ(run.state.best_parameters, run.validated[1]);
+  EXPECT_EQ(ResultParameters(run.state), run.validated[1]);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, ValidationsBeforeTheAverageDoNotCompete) {
+  // Averaging from step 2: the validation after step 2 (10%) sees the
+  // current weights and is logged, but only the averages of steps 4 and 6
+  // (30%, 20%) can be the best.
+  const AveragedToyRun run = RunAveragedToy(2);
+  EXPECT_EQ(run.validated[0], run.after_step[1]);
+  EXPECT_EQ(run.state.log[1].validation_accuracy, 10.0);
+  EXPECT_EQ(run.state.best_step, 4);
+  EXPECT_EQ(run.state.best_accuracy, 30.0);
+  EXPECT_EQ(run.state.best_parameters, run.validated[1]);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, ResumedAverageEqualsUninterrupted) {
+  const std::vector<TrainingExample> examples = ToyExamples(3, 21);
+  auto run = [&](const std::string& checkpoint, int first_steps) {
+    Rng init(4);
+    EnergyNetwork network(TinyArchitecture(), init);
+    network.ScaleOutputLayer(10.0);
+    TrainerConfig config = ToyConfig(checkpoint, 6);
+    config.average_from_step = 1;
+    auto make_trainer = [&]() {
+      return MaximumLikelihoodTrainer(
+          config, network, examples,
+          [&](int i, Rng& r) {
+            return StartAt(Perturbed(examples[i].ground_truth, 0.05, 2.0, r));
+          },
+          [&]() {
+            return Validation{Accuracy(network, examples), 4};
+          });
+    };
+    if (first_steps > 0) {
+      make_trainer().Run(42, first_steps);
+      Rng other(123);
+      network = EnergyNetwork(TinyArchitecture(), other);
+    }
+    return make_trainer().Run(42);
+  };
+  const TrainingState whole = run(TempPath("avg_whole.ckpt"), 0);
+  const TrainingState resumed = run(TempPath("avg_resumed.ckpt"), 3);
+  EXPECT_EQ(resumed.num_averaged, 5);
+  EXPECT_EQ(resumed.num_averaged, whole.num_averaged);
+  EXPECT_EQ(resumed.averaged_parameters, whole.averaged_parameters);
+  EXPECT_EQ(resumed.best_parameters, whole.best_parameters);
+  EXPECT_EQ(resumed.parameters, whole.parameters);
+}
+
+TEST_F(MaximumLikelihoodTrainerTest, RefusesAnAverageStartBelowMinusOne) {
+  Rng init(4);
+  EnergyNetwork network(TinyArchitecture(), init);
+  TrainerConfig config = ToyConfig("", 2);
+  config.average_from_step = -2;
+  EXPECT_THROW(MaximumLikelihoodTrainer(
+                   config, network, ToyExamples(1, 3),
+                   [](int, Rng&) { return StartAt(Pose()); },
+                   [] { return Validation{}; }),
+               Error);
+}
+
 }  // namespace
 }  // namespace posesynth

@@ -144,9 +144,9 @@ TEST(TrainingCheckpointTest, ReadsVersionOneRowsWithoutDiagnostics) {
   std::remove(path.c_str());
 }
 
-// ExampleState written as checkpoint `version` 2 or 3: the rows of version
-// 4 without the chain's distances, and for version 2 without the search's
-// truth share.
+// ExampleState written as checkpoint `version` 2, 3 or 4: the rows of
+// version 4, for version 3 without the chain's distances, for version 2 also
+// without the search's truth share; no average.
 void WriteExampleStateAsVersion(const std::string& path, uint32_t version) {
   const TrainingState state = ExampleState();
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -160,6 +160,13 @@ void WriteExampleStateAsVersion(const std::string& path, uint32_t version) {
     }
     Put(out, int32_t{row.validation_instances});
     if (version >= 3) Put(out, row.search_truth_share);
+    if (version >= 4) {
+      for (double v :
+           {row.chain_start_rotation_deg, row.chain_start_translation_mm,
+            row.chain_rotation_deg, row.chain_translation_mm}) {
+        Put(out, v);
+      }
+    }
     for (const std::vector<double>* values :
          {&row.saturated_share, &row.gradient_norm, &row.step_norm}) {
       Put(out, static_cast<uint32_t>(values->size()));
@@ -203,10 +210,72 @@ TEST(TrainingCheckpointTest, ReadsVersionThreeRowsWithoutChainDistances) {
   std::remove(path.c_str());
 }
 
+TEST(TrainingCheckpointTest, ReadsVersionFourWithoutAnAverage) {
+  const TrainingState state = ExampleState();
+  const std::string path = TempPath("v4.ckpt");
+  WriteExampleStateAsVersion(path, 4);
+  const TrainingState read = ReadCheckpoint(path);
+  EXPECT_EQ(read.log[1].chain_start_translation_mm, 31.0);
+  EXPECT_EQ(read.num_averaged, 0);
+  EXPECT_TRUE(read.averaged_parameters.empty());
+  EXPECT_EQ(read.best_parameters, state.best_parameters);
+  std::remove(path.c_str());
+}
+
+// An averaged state: the mean of its last two steps' weights beside the
+// current and the best ones.
+TrainingState AveragedExampleState() {
+  TrainingState state = ExampleState();
+  for (size_t i = 0; i < state.parameters.size(); ++i) {
+    state.averaged_parameters.push_back(0.003f * i + 0.5f);
+  }
+  state.num_averaged = 2;
+  return state;
+}
+
+TEST(TrainingCheckpointTest, RoundTripKeepsTheAverage) {
+  const std::string path = TempPath("averaged.ckpt");
+  const TrainingState state = AveragedExampleState();
+  WriteCheckpoint(path, state);
+  const TrainingState read = ReadCheckpoint(path);
+  EXPECT_EQ(read.num_averaged, 2);
+  EXPECT_EQ(read.averaged_parameters, state.averaged_parameters);
+  EXPECT_EQ(read.parameters, state.parameters);
+  EXPECT_EQ(read.best_parameters, state.best_parameters);
+  std::remove(path.c_str());
+}
+
+TEST(TrainingCheckpointTest, AnAverageOfMoreStepsThanDoneIsRefused) {
+  const std::string path = TempPath("forged_average.ckpt");
+  TrainingState state = AveragedExampleState();
+  state.num_averaged = 3;  // the state is at step 2
+  WriteCheckpoint(path, state);
+  try {
+    ReadCheckpoint(path);
+    ADD_FAILURE() << "an average of 3 steps at step 2 was read";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find(path), std::string::npos);
+    EXPECT_NE(std::string(error.what()).find("average of 3 steps"),
+              std::string::npos)
+        << error.what();
+  }
+  std::remove(path.c_str());
+}
+
+TEST(TrainingCheckpointTest, ARunYieldsTheBestThenTheAverageThenTheCurrent) {
+  TrainingState state = AveragedExampleState();
+  EXPECT_EQ(ResultParameters(state), state.best_parameters);
+  state.best_step = -1;  // never validated
+  EXPECT_EQ(ResultParameters(state), state.averaged_parameters);
+  state.num_averaged = 0;
+  state.averaged_parameters.clear();
+  EXPECT_EQ(ResultParameters(state), state.parameters);
+}
+
 TEST(TrainingCheckpointTest, RefusesTruncatedAndForeignFiles) {
   const std::string path = TempPath("good.ckpt");
   const std::string bad = TempPath("bad.ckpt");
-  WriteCheckpoint(path, ExampleState());
+  WriteCheckpoint(path, AveragedExampleState());
   std::ifstream in(path, std::ios::binary);
   const std::vector<char> bytes(std::istreambuf_iterator<char>(in), {});
   for (size_t keep :

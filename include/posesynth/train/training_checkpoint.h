@@ -49,19 +49,29 @@ struct TrainingState {
   std::vector<float> best_parameters;  // highest validation accuracy so far
   double best_accuracy = -1.0;         // percent; -1: never validated
   int best_step = -1;                  // steps done when it was reached
-  std::string rng_state;               // the training Rng's engine, as text
+  // With TrainerConfig::average_from_step: the mean of the weights after
+  // each of the last num_averaged steps (empty and 0 without averaging).
+  std::vector<float> averaged_parameters;
+  int num_averaged = 0;
+  std::string rng_state;  // the training Rng's engine, as text
   std::vector<TrainingLogRow> log;
 };
 
-// Binary: "PSTRAINC", uint32 version (3), int32 step, double best_accuracy,
+// The weights a run yields: the best validated ones, else the average of
+// the iterates when there is one, else the current weights.
+const std::vector<float>& ResultParameters(const TrainingState& state);
+
+// Binary: "PSTRAINC", uint32 version (5), int32 step, double best_accuracy,
 // int32 best_step, uint32 n + rng_state, uint32 rows + rows (int32 step,
 // seven doubles: E(H_gt), mean and min sample E, acceptance, rate,
 // validation accuracy, seconds; int32 validation instances; double
-// search_truth_share; uint32 n + n doubles for each of saturated_share,
-// gradient_norm, step_norm), the current and the best weights as
-// WriteWeights blocks, "PSEND". Version 2 (rows without search_truth_share,
-// read as -1) and version 1 (rows of int32 step + six doubles, without the
-// diagnostics) still read.
+// search_truth_share; four doubles of the chain's distances; uint32 n + n
+// doubles for each of saturated_share, gradient_norm, step_norm), the
+// current and the best weights as WriteWeights blocks, int32 num_averaged
+// and, when it is positive, the averaged weights as a third block, "PSEND".
+// Versions 1-4 still read: 4 without the average (read as none), 3 without
+// the chain's distances (read as -1), 2 also without search_truth_share
+// (read as -1), 1 with rows of int32 step + six doubles only.
 // Written to path + ".partial" and renamed onto path (atomic on POSIX), so a
 // run killed while writing leaves the previous checkpoint intact.
 void WriteCheckpoint(const std::string& path, const TrainingState& state);
