@@ -193,6 +193,14 @@ int Run() {
         "--cnn_train_dataset, --cnn_val_dataset, --cnn_forest and "
         "--cnn_output_dir are required");
   }
+  if (FLAGS_cnn_average_from_step < -1 ||
+      FLAGS_cnn_average_from_step >= FLAGS_cnn_steps) {
+    throw Error("--cnn_average_from_step=" +
+                std::to_string(FLAGS_cnn_average_from_step) +
+                ": the average must start before the last step (below "
+                "--cnn_steps=" +
+                std::to_string(FLAGS_cnn_steps) + "), or -1 for none");
+  }
   ConfigureAllocatorForTorch(FLAGS_cnn_threads);
   RasterizeOnTheDrawingThread();
   LOG(INFO) << "posesynth_train_cnn, seed " << FLAGS_cnn_seed

@@ -157,10 +157,13 @@ MaximumLikelihoodTrainer::MaximumLikelihoodTrainer(
       sampler_(config.metropolis) {
   config.schedule.Validate();
   if (examples_.empty()) throw Error("MaximumLikelihoodTrainer: no examples");
-  if (config.average_from_step < -1) {
+  if (config.average_from_step < -1 ||
+      config.average_from_step >= config.num_steps) {
     throw Error(
-        "MaximumLikelihoodTrainer: average_from_step must be >= 0, or -1 for "
-        "no average");
+        "MaximumLikelihoodTrainer: average_from_step " +
+        std::to_string(config.average_from_step) +
+        " must lie in [0, num_steps = " + std::to_string(config.num_steps) +
+        "), or be -1 for no average");
   }
   if (config.search_negatives < 0 || config.search_positives < 0) {
     throw Error(

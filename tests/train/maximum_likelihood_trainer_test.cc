@@ -1015,16 +1015,26 @@ TEST_F(MaximumLikelihoodTrainerTest, ResumedAverageEqualsUninterrupted) {
   EXPECT_EQ(resumed.parameters, whole.parameters);
 }
 
-TEST_F(MaximumLikelihoodTrainerTest, RefusesAnAverageStartBelowMinusOne) {
+TEST_F(MaximumLikelihoodTrainerTest, RefusesAnAverageThatWouldNeverStart) {
+  // Below -1, or at or after the last step (the run would save its last
+  // weights while asked for their average).
   Rng init(4);
   EnergyNetwork network(TinyArchitecture(), init);
-  TrainerConfig config = ToyConfig("", 2);
-  config.average_from_step = -2;
-  EXPECT_THROW(MaximumLikelihoodTrainer(
-                   config, network, ToyExamples(1, 3),
-                   [](int, Rng&) { return StartAt(Pose()); },
-                   [] { return Validation{}; }),
-               Error);
+  for (int from : {-2, 2, 3}) {
+    TrainerConfig config = ToyConfig("", 2);
+    config.average_from_step = from;
+    try {
+      MaximumLikelihoodTrainer(
+          config, network, ToyExamples(1, 3),
+          [](int, Rng&) { return StartAt(Pose()); },
+          [] { return Validation{}; });
+      ADD_FAILURE() << "average_from_step " << from << " of 2 steps";
+    } catch (const Error& error) {
+      EXPECT_NE(std::string(error.what()).find("average_from_step"),
+                std::string::npos)
+          << error.what();
+    }
+  }
 }
 
 }  // namespace

@@ -230,6 +230,22 @@ TEST_F(TrainCnnAppTest, MissingForestIsNamedAndExitsWithOne) {
   EXPECT_NE(ReadText(log).find(missing), std::string::npos) << ReadText(log);
 }
 
+TEST_F(TrainCnnAppTest, AnAverageAfterTheLastStepIsNamedAndExitsWithOne) {
+  // Before anything is loaded: the run would otherwise save its last
+  // weights, not the average it was asked for.
+  const std::string log = *dir_ + "/late_average_log.txt";
+  EXPECT_EQ(
+      RunApp(Flags(3, *dir_ + "/unused_average") + " --cnn_average_from_step=3",
+             log),
+      1);
+  EXPECT_NE(ReadText(log).find("--cnn_average_from_step=3: the average must "
+                               "start before the last step (below "
+                               "--cnn_steps=3)"),
+            std::string::npos)
+      << ReadText(log);
+  EXPECT_FALSE(fs::exists(*dir_ + "/unused_average/checkpoint.pstrain"));
+}
+
 TEST_F(TrainCnnAppTest, UnknownGlobalPoolIsNamedAndExitsWithOne) {
   const std::string log = *dir_ + "/unknown_pool_log.txt";
   EXPECT_EQ(
