@@ -366,9 +366,9 @@ int Run() {
       });
   WriteTrainingLogCsv(out + "training_log.csv", state.log);
   WriteTrainingLogPlot(out + "training_log.png", state.log);
-  // The best weights on validation (of the averaged ones, with
-  // --cnn_average_from_step); a run that never validated them (fewer steps
-  // than --cnn_validation_interval) keeps its final (averaged) weights.
+  // With --cnn_average_from_step the final average; otherwise the best
+  // weights on validation, or the final ones for a run that never validated
+  // (fewer steps than --cnn_validation_interval).
   const bool validated = state.best_step >= 0;
   network->SetParameters(ResultParameters(state));
   network->Save(out + "cnn_weights.pscnn");
@@ -381,11 +381,11 @@ int Run() {
   }
 
   const std::string what_was_saved =
-      validated ? ""
-      : state.num_averaged > 0
+      state.num_averaged > 0
           ? " (the mean of the last " + std::to_string(state.num_averaged) +
                 " steps' weights)"
-          : " (the final weights)";
+      : validated ? ""
+                  : " (the final weights)";
   double acceptance = 0.0, seconds = 0.0;
   for (const TrainingLogRow& row : state.log) {
     acceptance += row.acceptance_rate / state.log.size();

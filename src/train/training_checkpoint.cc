@@ -53,8 +53,8 @@ std::vector<double> GetValues(std::istream& in, const std::string& path) {
 }  // namespace
 
 const std::vector<float>& ResultParameters(const TrainingState& state) {
-  if (state.best_step >= 0) return state.best_parameters;
   if (state.num_averaged > 0) return state.averaged_parameters;
+  if (state.best_step >= 0) return state.best_parameters;
   return state.parameters;
 }
 

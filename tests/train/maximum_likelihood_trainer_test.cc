@@ -966,7 +966,9 @@ TEST_F(MaximumLikelihoodTrainerTest, ValidationScoresAndKeepsTheAverage) {
   EXPECT_EQ(run.validated[2], run.state.averaged_parameters);
   EXPECT_EQ(run.state.best_step, 4);
   EXPECT_EQ(run.state.best_parameters, run.validated[1]);
-  EXPECT_EQ(ResultParameters(run.state), run.validated[1]);
+  // The run yields the final average, not the best validated one.
+  EXPECT_EQ(ResultParameters(run.state), run.state.averaged_parameters);
+  EXPECT_NE(ResultParameters(run.state), run.validated[1]);
 }
 
 TEST_F(MaximumLikelihoodTrainerTest, ValidationsBeforeTheAverageDoNotCompete) {

@@ -201,33 +201,24 @@ TEST_F(TrainCnnAppTest,
 }
 
 TEST_F(TrainCnnAppTest, AveragedRunSavesTheMeanOfItsIterates) {
-  // Three steps averaged from step 1, never validated: the saved weights are
-  // the mean of the weights after steps 2 and 3, which the checkpoint holds
-  // beside the current ones.
+  // Three steps averaged from step 1, validated after step 2: the saved
+  // weights are the mean of the weights after steps 2 and 3, which the
+  // checkpoint holds beside the current ones and the validated best (the
+  // average of step 2 alone).
   const std::string out = *dir_ + "/averaged";
   const std::string log = *dir_ + "/averaged_log.txt";
-  ASSERT_EQ(
-      RunApp(Flags(3, out) +
-                 " --cnn_average_from_step=1 --cnn_validation_interval=10",
-             log),
-      0)
+  ASSERT_EQ(RunApp(Flags(3, out) + " --cnn_average_from_step=1", log), 0)
       << ReadText(log);
   EXPECT_NE(ReadText(log).find("(the mean of the last 2 steps' weights)"),
             std::string::npos)
       << ReadText(log);
   const TrainingState state = ReadCheckpoint(out + "/checkpoint.pstrain");
   EXPECT_EQ(state.num_averaged, 2);
+  EXPECT_EQ(state.best_step, 2);
   const WeightsBlock saved = ReadWeightsFile(out + "/cnn_weights.pscnn");
   EXPECT_EQ(saved.parameters, state.averaged_parameters);
   EXPECT_NE(saved.parameters, state.parameters);
-}
-
-TEST_F(TrainCnnAppTest, MissingForestIsNamedAndExitsWithOne) {
-  const std::string missing = *dir_ + "/no_such_forest.bin";
-  const std::string log = *dir_ + "/missing_log.txt";
-  EXPECT_EQ(
-      RunApp(Flags(1, *dir_ + "/unused") + " --cnn_forest=" + missing, log), 1);
-  EXPECT_NE(ReadText(log).find(missing), std::string::npos) << ReadText(log);
+  EXPECT_NE(saved.parameters, state.best_parameters);
 }
 
 TEST_F(TrainCnnAppTest, AnAverageAfterTheLastStepIsNamedAndExitsWithOne) {

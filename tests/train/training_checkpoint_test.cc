@@ -262,13 +262,13 @@ TEST(TrainingCheckpointTest, AnAverageOfMoreStepsThanDoneIsRefused) {
   std::remove(path.c_str());
 }
 
-TEST(TrainingCheckpointTest, ARunYieldsTheBestThenTheAverageThenTheCurrent) {
+TEST(TrainingCheckpointTest, ARunYieldsTheAverageThenTheBestThenTheCurrent) {
   TrainingState state = AveragedExampleState();
-  EXPECT_EQ(ResultParameters(state), state.best_parameters);
-  state.best_step = -1;  // never validated
   EXPECT_EQ(ResultParameters(state), state.averaged_parameters);
   state.num_averaged = 0;
   state.averaged_parameters.clear();
+  EXPECT_EQ(ResultParameters(state), state.best_parameters);
+  state.best_step = -1;  // never validated
   EXPECT_EQ(ResultParameters(state), state.parameters);
 }
 

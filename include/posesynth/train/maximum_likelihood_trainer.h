@@ -191,13 +191,14 @@ struct TrainerConfig {
   // posesynth's addition: the average of the iterates (Polyak and Juditsky
   // 1992). After every step s > average_from_step the running mean
   //   theta_bar <- theta_bar + (theta_s - theta_bar) / n,  n = s - from,
-  // is updated; validation then scores theta_bar, and only averaged weights
-  // compete for the best. One image per step makes each step's gradient a
-  // one-sample estimate, so the last iterate (and the best of a few noisy
-  // validations) is as much noise as recipe (docs/cnn_energy_probe.md: five
-  // draws of one recipe span 35 of 400 instances); the mean of the iterates
-  // keeps their common direction and averages the noise out. -1: none (the
-  // paper).
+  // is updated; validation then scores theta_bar (only averaged weights
+  // compete for the best), and the run yields the final theta_bar
+  // (ResultParameters), not the best validated one. One image per step
+  // makes each step's gradient a one-sample estimate, so the last iterate,
+  // and the best of a few validations on 25 images, is as much noise as
+  // recipe (docs/cnn_energy_probe.md: five draws of one recipe span 35 of
+  // 400 instances); the mean of the iterates keeps their common direction
+  // and averages the noise out. -1: none (the paper).
   int average_from_step = -1;
   // Validation after every validation_interval steps (Sec. 4.2: every 5th).
   int validation_interval = 5;
@@ -218,7 +219,8 @@ struct TrainerConfig {
 //      near_ranking.pairs > 0 plus that of L_R;
 // and after every validation_interval steps the percent of correct poses on
 // the validation set (Validator); the weights with the highest percentage
-// are kept as the best (with average_from_step, of the averaged weights). The
+// are kept as the best (with average_from_step, of the averaged weights,
+// and the run yields the final average). The
 // network passed in is trained in place; the caller sets its initial weights
 // (e.g. ScaleOutputLayer(1000)).
 class MaximumLikelihoodTrainer {

@@ -57,8 +57,9 @@ struct TrainingState {
   std::vector<TrainingLogRow> log;
 };
 
-// The weights a run yields: the best validated ones, else the average of
-// the iterates when there is one, else the current weights.
+// The weights a run yields: the average of the iterates when there is one
+// (TrainerConfig::average_from_step), else the best validated weights, else
+// the current ones.
 const std::vector<float>& ResultParameters(const TrainingState& state);
 
 // Binary: "PSTRAINC", uint32 version (5), int32 step, double best_accuracy,
