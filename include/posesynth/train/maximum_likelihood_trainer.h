@@ -190,7 +190,8 @@ struct TrainerConfig {
   int num_steps = 100;
   // posesynth's addition: the average of the iterates (Polyak and Juditsky
   // 1992). After every step s > average_from_step the running mean
-  //   theta_bar <- theta_bar + (theta_s - theta_bar) / n,  n = s - from,
+  //   theta_bar <- theta_bar + (theta_s - theta_bar) / n,
+  //   n = s - average_from_step,
   // is updated; validation then scores theta_bar (only averaged weights
   // compete for the best), and the run yields the final theta_bar
   // (ResultParameters), not the best validated one. One image per step
