@@ -412,6 +412,22 @@ TrainingState MaximumLikelihoodTrainer::Run(
     if (!engine) {
       throw Error(config_.checkpoint_path + ": unreadable rng state");
     }
+    // The average of steps the checkpoint did not average cannot be rebuilt,
+    // and one it holds must not be yielded by a run that averages nothing.
+    const int expected_average =
+        config_.average_from_step >= 0
+            ? std::max(0, state.step - config_.average_from_step)
+            : 0;
+    if (state.num_averaged != expected_average) {
+      throw Error(config_.checkpoint_path + ": checkpoint at step " +
+                  std::to_string(state.step) + " holds the mean of " +
+                  std::to_string(state.num_averaged) +
+                  " steps' weights, average_from_step " +
+                  std::to_string(config_.average_from_step) + " asks for " +
+                  std::to_string(expected_average) +
+                  ": resume with the average start the run began with (or, "
+                  "to average from now on, with its step)");
+    }
   } else {
     state.header = network_.header();
     state.header.architecture = network_.architecture();

@@ -1017,6 +1017,48 @@ TEST_F(MaximumLikelihoodTrainerTest, ResumedAverageEqualsUninterrupted) {
   EXPECT_EQ(resumed.parameters, whole.parameters);
 }
 
+TEST_F(MaximumLikelihoodTrainerTest, ResumeRefusesAnotherAverageStart) {
+  // A checkpoint of 3 steps averaged from step 1 holds the mean of 2: it
+  // cannot continue without an average (which would yield the stale mean)
+  // nor averaged from step 0 (whose first step it never kept); averaged
+  // from step 1 it continues. One without an average may start one at its
+  // own step, not before.
+  const std::vector<TrainingExample> examples = ToyExamples(2, 21);
+  std::string path = TempPath("average_start.ckpt");
+  Rng init(4);
+  EnergyNetwork network(TinyArchitecture(), init);
+  auto trainer = [&](int from) {
+    TrainerConfig config = ToyConfig(path, 5);
+    config.average_from_step = from;
+    return MaximumLikelihoodTrainer(
+        config, network, examples,
+        [&](int i, Rng& r) {
+          return StartAt(Perturbed(examples[i].ground_truth, 0.05, 2.0, r));
+        },
+        [] {
+          return Validation{50.0, 4};
+        });
+  };
+  trainer(1).Run(42, 3);
+  for (int from : {-1, 0}) {
+    try {
+      trainer(from).Run(42, 0);
+      ADD_FAILURE() << "resumed with average_from_step " << from;
+    } catch (const Error& error) {
+      EXPECT_NE(std::string(error.what()).find(path), std::string::npos);
+      EXPECT_NE(std::string(error.what()).find("holds the mean of 2 steps"),
+                std::string::npos)
+          << error.what();
+    }
+  }
+  EXPECT_EQ(trainer(1).Run(42).num_averaged, 4);
+
+  path = TempPath("no_average.ckpt");
+  trainer(-1).Run(42, 3);
+  EXPECT_THROW(trainer(2).Run(42, 0), Error);
+  EXPECT_EQ(trainer(3).Run(42).num_averaged, 2);
+}
+
 TEST_F(MaximumLikelihoodTrainerTest, RefusesAnAverageThatWouldNeverStart) {
   // Below -1, or at or after the last step (the run would save its last
   // weights while asked for their average).

@@ -221,9 +221,8 @@ struct TrainerConfig {
 // and after every validation_interval steps the percent of correct poses on
 // the validation set (Validator); the weights with the highest percentage
 // are kept as the best (with average_from_step, of the averaged weights,
-// and the run yields the final average). The
-// network passed in is trained in place; the caller sets its initial weights
-// (e.g. ScaleOutputLayer(1000)).
+// and the run yields the final average). The network passed in is trained
+// in place; the caller sets its initial weights (e.g. ScaleOutputLayer(1000)).
 class MaximumLikelihoodTrainer {
  public:
   // Where the inference with the current weights ends on an image: the
@@ -247,7 +246,9 @@ class MaximumLikelihoodTrainer {
   // Runs until config.num_steps steps are done or max_steps more were taken
   // (max_steps < 0: no limit), and returns the state. With a checkpoint
   // path that exists, first resumes from it (weights, step, rng, best
-  // weights, log); otherwise starts at step 0 from the network's weights
+  // weights, average, log; throws posesynth::Error naming the file when its
+  // average is not the one average_from_step asks for at its step);
+  // otherwise starts at step 0 from the network's weights
   // and Rng(seed). on_start is called once before the first step with the
   // steps already done (0 when not resumed), on_step after each step with
   // its log row.
