@@ -435,6 +435,7 @@ TrainingState MaximumLikelihoodTrainer::Run(
     state.best_parameters = state.parameters;
   }
   if (on_start) on_start(state.step);
+  const bool averaging = config_.average_from_step >= 0;
   int taken = 0;
   while (state.step < config_.num_steps &&
          (max_steps < 0 || taken < max_steps)) {
@@ -444,7 +445,6 @@ TrainingState MaximumLikelihoodTrainer::Run(
     TrainingLogRow row = Step(state.step, example, rng);
     ++state.step;
     state.parameters = network_.Parameters();
-    const bool averaging = config_.average_from_step >= 0;
     if (averaging && state.step > config_.average_from_step) {
       AddToAverage(state.parameters, state.averaged_parameters,
                    state.num_averaged);
