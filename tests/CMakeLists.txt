@@ -104,11 +104,11 @@ if(TARGET posesynth_train_tests AND TARGET app_posesynth_train_cnn)
                    app_posesynth_tune_residual)
 endif()
 if(TARGET posesynth_bundle_tests AND TARGET app_posesynth_train_models)
-  add_dependencies(posesynth_bundle_tests app_posesynth_train_models
-                   app_posesynth_generate app_posesynth_train_forest
-                   app_posesynth_train_cnn app_posesynth_tune_residual
-                   app_posesynth_estimate app_posesynth_eval
-                   app_posesynth_stand_in_depth)
+  # posesynth_train_models runs the others; config_flags_test asks every
+  # program for its flags (and reads apps/flagfile.h).
+  add_dependencies(posesynth_bundle_tests ${POSESYNTH_APPS})
+  target_include_directories(posesynth_bundle_tests PRIVATE
+                             ${PROJECT_SOURCE_DIR}/apps)
 endif()
 if(TARGET posesynth_bundle_tests AND TARGET example_estimate_with_bundle)
   add_dependencies(posesynth_bundle_tests example_estimate_with_bundle)
