@@ -2,9 +2,10 @@
 // says they are: the demo's network (16/16/16/32 kernels, 32/32 neurons,
 // 40x40 input, depth in diameters clipped to +-1), f alone with the mean
 // pool for the demo, and E = 10 E_B + f at 640x480 with either pool (the
-// two experts whose mean posesynth_estimate takes), and f alone at 640x480
-// on supersampled input; each trained file beside its initial weights, the
-// chance baseline, of the same network and seed.
+// two experts whose mean posesynth_estimate takes) and the same two
+// networks as f alone, and f alone at 640x480 on supersampled input; each
+// trained file beside its initial weights, the chance baseline, of the same
+// network and seed.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -53,6 +54,22 @@ TEST(ShippedWeights, TheDemosNetworkIsTheLearnedEnergyAlone) {
 TEST(ShippedWeights, The640NetworksWeighBrachmannsEnergyByTen) {
   ExpectTrainedBesideInitial("cnn_lmo_640", GlobalPool::kMean, 10.0);
   ExpectTrainedBesideInitial("cnn_lmo_640_max", GlobalPool::kMax, 10.0);
+}
+
+TEST(ShippedWeights, The640NetworksWithoutBrachmannsEnergyAreTheSameNetworks) {
+  for (const char* name : {"cnn_lmo_640", "cnn_lmo_640_max"}) {
+    SCOPED_TRACE(name);
+    const WeightsBlock with = ReadWeightsFile(kModels + name + ".pscnn");
+    const WeightsBlock without = ReadWeightsFile(kModels + name + "_f.pscnn");
+    EXPECT_EQ(without.header.brachmann_weight, 0.0);
+    EXPECT_EQ(without.header.architecture, with.header.architecture);
+    EXPECT_EQ(without.header.input_encoding.depth_clip_diameters,
+              with.header.input_encoding.depth_clip_diameters);
+    EXPECT_EQ(without.header.input_encoding.supersampling,
+              with.header.input_encoding.supersampling);
+    EXPECT_EQ(without.header.seed, with.header.seed);
+    EXPECT_EQ(without.parameters, with.parameters);
+  }
 }
 
 TEST(ShippedWeights, The640SupersampledNetworkIsTheLearnedEnergyAlone) {
