@@ -74,12 +74,14 @@ TEST(ConfigFlags, EveryShippedFlagIsAProgramsFlag) {
   const std::vector<std::string> files = ShippedFlagfiles();
   EXPECT_GE(files.size(), 5u);
   for (const std::string& file : files) {
-    const FlagfileContents contents =
-        ReadFlagfile(file, [](const std::string&) { return true; });
-    EXPECT_FALSE(contents.flags.empty()) << file;
-    for (const std::string& line : contents.flags) {
-      const size_t begin = line.find_first_not_of('-');
-      const std::string name = line.substr(begin, line.find('=') - begin);
+    // ReadFlagfile asks about the name of every flag it reads.
+    std::vector<std::string> names;
+    ReadFlagfile(file, [&names](const std::string& name) {
+      names.push_back(name);
+      return true;
+    });
+    EXPECT_FALSE(names.empty()) << file;
+    for (const std::string& name : names) {
       EXPECT_EQ(defined.count(name), 1u)
           << file << ": --" << name << " is no program's flag";
     }

@@ -221,6 +221,14 @@ TEST_F(TrainCnnAppTest, AveragedRunSavesTheMeanOfItsIterates) {
   EXPECT_NE(saved.parameters, state.best_parameters);
 }
 
+TEST_F(TrainCnnAppTest, MissingForestIsNamedAndExitsWithOne) {
+  const std::string missing = *dir_ + "/no_such_forest.bin";
+  const std::string log = *dir_ + "/missing_log.txt";
+  EXPECT_EQ(
+      RunApp(Flags(1, *dir_ + "/unused") + " --cnn_forest=" + missing, log), 1);
+  EXPECT_NE(ReadText(log).find(missing), std::string::npos) << ReadText(log);
+}
+
 TEST_F(TrainCnnAppTest, AnAverageAfterTheLastStepIsNamedAndExitsWithOne) {
   // Before anything is loaded: the run would otherwise save its last
   // weights, not the average it was asked for.
