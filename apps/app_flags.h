@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
-#include "flagfile.h"
 #include "posesynth/core/comma_list.h"
 #include "posesynth/core/error.h"
+#include "posesynth/io/flagfile.h"
 
 namespace posesynth {
 
@@ -40,8 +40,9 @@ inline void ParseAppFlags(int* argc, char*** argv) {
         arg.compare(dashes, 9, "flagfile=") == 0) {
       const FlagfileContents contents =
           ReadFlagfile(arg.substr(dashes + 9), is_known);
-      storage.insert(storage.end(), contents.flags.begin(),
-                     contents.flags.end());
+      for (const FlagSetting& flag : contents.flags) {
+        storage.push_back(flag.line);
+      }
       files.insert(files.end(), contents.files.begin(), contents.files.end());
       skipped += contents.skipped;
     } else {

@@ -115,13 +115,8 @@ void ApplyBudget() {
         gflags::CommandLineFlagInfo info;
         return gflags::GetCommandLineFlagInfo(name.c_str(), &info);
       });
-  for (const std::string& line : contents.flags) {
-    const size_t name_begin = line.find_first_not_of('-');
-    const size_t equals = line.find('=');
-    const std::string name = line.substr(name_begin, equals - name_begin);
-    const std::string value =
-        equals == std::string::npos ? "true" : line.substr(equals + 1);
-    gflags::SetCommandLineOptionWithMode(name.c_str(), value.c_str(),
+  for (const FlagSetting& flag : contents.flags) {
+    gflags::SetCommandLineOptionWithMode(flag.name.c_str(), flag.value.c_str(),
                                          gflags::SET_FLAG_IF_DEFAULT);
   }
 }
@@ -207,15 +202,15 @@ std::string BundleFlagfile(const std::string& energy, bool has_cnn) {
       "num_hypotheses", "hypothesis_", "refinement",
       "inlier_",        "brachmann_",  "energy_max_",
       "ceres_",         "anneal_",     "forest_consensus_"};
-  for (const std::string& line : paper.flags) {
-    const std::string name = line.substr(2, line.find('=') - 2);
+  for (const FlagSetting& flag : paper.flags) {
+    const std::string& name = flag.name;
     bool keep = false;
     for (const std::string& prefix : kPrefixes) {
       keep = keep || name.rfind(prefix, 0) == 0;
     }
     if (keep && name != "num_hypotheses" && name != "inlier_num_refined" &&
         name != "energy_max_triangles") {
-      text << line << "\n";
+      text << flag.line << "\n";
     }
   }
   text << "--num_hypotheses=" << FLAGS_bundle_num_hypotheses << "\n"

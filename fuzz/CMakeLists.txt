@@ -25,7 +25,7 @@ set(fuzzers
     scene_gt_info:posesynth_io models_info:posesynth_io camera:posesynth_io
     bop_results:posesynth_io mesh:posesynth_io image:posesynth_io
     forest:posesynth_forest weights:posesynth_cnn
-    checkpoint:posesynth_train flagfile:posesynth_core)
+    checkpoint:posesynth_train flagfile:posesynth_io)
 foreach(entry ${fuzzers})
   string(REPLACE ":" ";" entry ${entry})
   list(GET entry 0 name)

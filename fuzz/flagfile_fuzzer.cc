@@ -6,9 +6,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "../apps/flagfile.h"
 #include "fuzz_input_file.h"
 #include "posesynth/core/error.h"
+#include "posesynth/io/flagfile.h"
 
 // Runs in the scratch directory, so that the input may name itself
 // (--flagfile=flagfile.flags) as a user's flagfile names its neighbours.

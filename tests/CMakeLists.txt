@@ -105,10 +105,8 @@ if(TARGET posesynth_train_tests AND TARGET app_posesynth_train_cnn)
 endif()
 if(TARGET posesynth_bundle_tests AND TARGET app_posesynth_train_models)
   # posesynth_train_models runs the others; config_flags_test asks every
-  # program for its flags (and reads apps/flagfile.h).
+  # program for its flags.
   add_dependencies(posesynth_bundle_tests ${POSESYNTH_APPS})
-  target_include_directories(posesynth_bundle_tests PRIVATE
-                             ${PROJECT_SOURCE_DIR}/apps)
 endif()
 if(TARGET posesynth_bundle_tests AND TARGET example_estimate_with_bundle)
   add_dependencies(posesynth_bundle_tests example_estimate_with_bundle)

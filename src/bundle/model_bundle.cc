@@ -5,12 +5,14 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "posesynth/core/atomic_file.h"
 #include "posesynth/core/comma_list.h"
 #include "posesynth/core/error.h"
 #include "posesynth/estimate/ceres_refinement.h"
+#include "posesynth/io/flagfile.h"
 
 namespace posesynth {
 namespace {
@@ -36,31 +38,23 @@ T Get(const json& object, const std::string& key, const std::string& path) {
   }
 }
 
-// "--name=value" lines of a flagfile (others are comments); "--name" alone
-// is "true", as gflags takes a boolean.
-std::vector<std::pair<std::string, std::string>> ReadSettings(
-    const std::string& path) {
+// The settings of a bundle's flagfile, each line as the programs read it
+// (ParseFlagfileLine). A bundle is one folder, so its flagfile may not read
+// another (--flagfile).
+std::vector<FlagSetting> ReadSettings(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error(path + ": cannot read the bundle's flagfile");
-  std::vector<std::pair<std::string, std::string>> settings;
+  std::vector<FlagSetting> settings;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
-    const size_t begin = line.find_first_not_of(" \t");
-    if (begin == std::string::npos || line[begin] != '-') continue;
-    const size_t end = line.find_last_not_of(" \t\r");
-    line = line.substr(begin, end + 1 - begin);
-    const size_t name_begin = line.find_first_not_of('-');
-    const size_t equals = line.find('=');
-    if (name_begin == std::string::npos || name_begin == equals) {
-      throw Error(path + ":" + std::to_string(number) + ": '" + line +
-                  "' names no flag");
+    const std::string where = path + ":" + std::to_string(number) + ": ";
+    std::optional<FlagSetting> setting = ParseFlagfileLine(line, where);
+    if (!setting) continue;
+    if (setting->name == "flagfile") {
+      throw Error(where + "a bundle's flagfile may not read another ('" +
+                  setting->line + "'): copy its settings in");
     }
-    if (equals == std::string::npos) {
-      settings.emplace_back(line.substr(name_begin), "true");
-    } else {
-      settings.emplace_back(line.substr(name_begin, equals - name_begin),
-                            line.substr(equals + 1));
-    }
+    settings.push_back(std::move(*setting));
   }
   return settings;
 }
@@ -198,18 +192,18 @@ ModelBundle ModelBundle::Load(const std::string& dir) {
                 "the mesh of object " + std::to_string(object.obj_id),
                 manifest_path);
   }
-  for (auto [name, value] : ReadSettings(flagfile)) {
-    if (std::find(PathSettings().begin(), PathSettings().end(), name) !=
+  for (const FlagSetting& setting : ReadSettings(flagfile)) {
+    std::string value = setting.value;
+    if (std::find(PathSettings().begin(), PathSettings().end(), setting.name) !=
         PathSettings().end()) {
-      std::string resolved;
-      for (const std::string& item : SplitCommas(value)) {
+      value.clear();
+      for (const std::string& item : SplitCommas(setting.value)) {
         if (item.empty()) continue;
-        if (!resolved.empty()) resolved += ",";
-        resolved += fs::path(item).is_absolute() ? item : in_bundle(item);
+        if (!value.empty()) value += ",";
+        value += fs::path(item).is_absolute() ? item : in_bundle(item);
       }
-      value = resolved;
     }
-    bundle.settings_.emplace_back(name, value);
+    bundle.settings_.emplace_back(setting.name, value);
   }
   return bundle;
 }

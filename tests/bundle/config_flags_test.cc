@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "../app_testing.h"
-#include "flagfile.h"
+#include "posesynth/io/flagfile.h"
 
 namespace posesynth {
 namespace {

@@ -160,5 +160,24 @@ TEST_F(ModelBundleTest, CeresFixedAxesAreReadAndAnUnknownOneIsNamed) {
   }
 }
 
+TEST_F(ModelBundleTest, AFlagfileLineWithoutAFlagIsNamedWithItsLine) {
+  std::ofstream(root_ + "/bundle.flags", std::ios::app) << "  --=7\n";
+  const std::string message = LoadError();
+  EXPECT_NE(message.find(root_ + "/bundle.flags:10: '--=7' names no flag"),
+            std::string::npos)
+      << message;
+}
+
+TEST_F(ModelBundleTest, AFlagfileThatReadsAnotherIsRefused) {
+  std::ofstream(root_ + "/elsewhere.flags") << "--num_hypotheses=5\n";
+  std::ofstream(root_ + "/bundle.flags", std::ios::app)
+      << "--flagfile=" << root_ << "/elsewhere.flags\n";
+  const std::string message = LoadError();
+  EXPECT_NE(message.find(root_ + "/bundle.flags:10: a bundle's flagfile may "
+                                 "not read another"),
+            std::string::npos)
+      << message;
+}
+
 }  // namespace
 }  // namespace posesynth
