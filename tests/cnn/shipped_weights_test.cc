@@ -2,13 +2,16 @@
 // says they are: the demo's network (16/16/16/32 kernels, 32/32 neurons,
 // 40x40 input, depth in diameters clipped to +-1), f alone with the mean
 // pool for the demo, and E = 10 E_B + f at 640x480 with either pool (the
-// two experts whose mean posesynth_estimate takes) and the same two
-// networks as f alone, and f alone at 640x480 on supersampled input; each
-// trained file beside its initial weights, the chance baseline, of the same
-// network and seed.
+// two experts whose mean posesynth_estimate takes), f alone at 640x480 with
+// either pool, the weights averaged over 2000 steps from the same start,
+// those two and a second draw of each with 10 E_B, and f alone at 640x480
+// on supersampled input; each trained file beside its initial weights, the
+// chance baseline, of the same network and seed.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "posesynth/cnn/weights_file.h"
 
@@ -56,20 +59,69 @@ TEST(ShippedWeights, The640NetworksWeighBrachmannsEnergyByTen) {
   ExpectTrainedBesideInitial("cnn_lmo_640_max", GlobalPool::kMax, 10.0);
 }
 
-TEST(ShippedWeights, The640NetworksWithoutBrachmannsEnergyAreTheSameNetworks) {
-  for (const char* name : {"cnn_lmo_640", "cnn_lmo_640_max"}) {
-    SCOPED_TRACE(name);
-    const WeightsBlock with = ReadWeightsFile(kModels + name + ".pscnn");
-    const WeightsBlock without = ReadWeightsFile(kModels + name + "_f.pscnn");
-    EXPECT_EQ(without.header.brachmann_weight, 0.0);
-    EXPECT_EQ(without.header.architecture, with.header.architecture);
-    EXPECT_EQ(without.header.input_encoding.depth_clip_diameters,
-              with.header.input_encoding.depth_clip_diameters);
-    EXPECT_EQ(without.header.input_encoding.supersampling,
-              with.header.input_encoding.supersampling);
-    EXPECT_EQ(without.header.seed, with.header.seed);
-    EXPECT_EQ(without.parameters, with.parameters);
+TEST(ShippedWeights, TheAveragedNetworksAreFAloneFromTheEnsemblesStart) {
+  const struct {
+    const char* name;
+    const char* start;
+    GlobalPool global_pool;
+  } networks[] = {
+      {"cnn_lmo_640_avg_f", "cnn_lmo_640_initial", GlobalPool::kMean},
+      {"cnn_lmo_640_avg_max_f", "cnn_lmo_640_max_initial", GlobalPool::kMax}};
+  for (const auto& network : networks) {
+    SCOPED_TRACE(network.name);
+    const WeightsBlock trained =
+        ReadWeightsFile(kModels + network.name + ".pscnn");
+    const WeightsBlock initial =
+        ReadWeightsFile(kModels + network.start + ".pscnn");
+    EXPECT_EQ(trained.header.architecture,
+              DemoArchitecture(network.global_pool));
+    EXPECT_EQ(trained.header.brachmann_weight, 0.0);
+    EXPECT_EQ(trained.header.input_encoding.depth_clip_diameters, 1.0);
+    EXPECT_EQ(trained.header.input_encoding.supersampling, 1);
+    EXPECT_EQ(trained.header.seed, initial.header.seed);
+    // The training that made them averaged its weights over 2000 steps.
+    for (const char* flag :
+         {"--cnn_average_from_step=200\n", "--cnn_steps=2000\n"}) {
+      EXPECT_NE(trained.header.training_config.find(flag), std::string::npos)
+          << flag;
+    }
+    ASSERT_EQ(trained.parameters.size(), initial.parameters.size());
+    EXPECT_NE(trained.parameters, initial.parameters);
   }
+}
+
+TEST(ShippedWeights, TheFourAveragedNetworksWeighBrachmannsEnergyByTen) {
+  const struct {
+    const char* name;
+    GlobalPool global_pool;
+    uint64_t seed;
+  } networks[] = {{"cnn_lmo_640_avg", GlobalPool::kMean, 1},
+                  {"cnn_lmo_640_avg_max", GlobalPool::kMax, 1},
+                  {"cnn_lmo_640_avg_seed2", GlobalPool::kMean, 2},
+                  {"cnn_lmo_640_avg_max_seed2", GlobalPool::kMax, 2}};
+  std::vector<std::vector<float>> parameters;
+  for (const auto& network : networks) {
+    SCOPED_TRACE(network.name);
+    const WeightsBlock block =
+        ReadWeightsFile(kModels + network.name + ".pscnn");
+    EXPECT_EQ(block.header.architecture, DemoArchitecture(network.global_pool));
+    EXPECT_EQ(block.header.brachmann_weight, 10.0);
+    EXPECT_EQ(block.header.input_encoding.supersampling, 1);
+    EXPECT_EQ(block.header.seed, network.seed);
+    EXPECT_NE(
+        block.header.training_config.find("--cnn_average_from_step=200\n"),
+        std::string::npos);
+    parameters.push_back(block.parameters);
+  }
+  // The seed-1 pair is the f-alone pair with alpha 10; the seed-2 pair is
+  // another draw.
+  EXPECT_EQ(parameters[0],
+            ReadWeightsFile(kModels + "cnn_lmo_640_avg_f.pscnn").parameters);
+  EXPECT_EQ(
+      parameters[1],
+      ReadWeightsFile(kModels + "cnn_lmo_640_avg_max_f.pscnn").parameters);
+  EXPECT_NE(parameters[0], parameters[2]);
+  EXPECT_NE(parameters[1], parameters[3]);
 }
 
 TEST(ShippedWeights, The640SupersampledNetworkIsTheLearnedEnergyAlone) {
