@@ -1,28 +1,14 @@
 #include "posesynth/io/flagfile.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <filesystem>
-#include <fstream>
-#include <functional>
 #include <string>
+#include <vector>
 
-#include "posesynth/core/error.h"
+#include "io_testing.h"
 
 namespace posesynth {
 namespace {
-
-namespace fs = std::filesystem;
-
-std::string MessageOf(const std::function<void()>& read) {
-  try {
-    read();
-  } catch (const Error& error) {
-    return error.what();
-  }
-  return "";
-}
 
 TEST(ParseFlagfileLineTest, ReadsNameValueAndTheLineWithoutBlanks) {
   const std::optional<FlagSetting> setting =
@@ -52,28 +38,21 @@ TEST(ParseFlagfileLineTest, CommentsAndBlankLinesSetNothing) {
 
 TEST(ParseFlagfileLineTest, ALineThatNamesNoFlagIsNamedWithWhere) {
   for (const std::string line : {"--", "--=5", " -=x"}) {
-    const std::string message =
-        MessageOf([&] { ParseFlagfileLine(line, "a.flags:4: "); });
-    EXPECT_EQ(message.rfind("a.flags:4: '", 0), 0u) << line << ": " << message;
-    EXPECT_NE(message.find("names no flag"), std::string::npos) << message;
+    SCOPED_TRACE(line);
+    io_testing::ExpectErrorContains(
+        [&] { ParseFlagfileLine(line, "a.flags:4: "); },
+        {"a.flags:4: '", "' names no flag"});
   }
 }
 
 class ReadFlagfileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("flagfile_test_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path) << text;
+    const std::string path = dir_.path() + "/" + name;
+    io_testing::WriteFile(path, text);
     return path;
   }
-  fs::path dir_;
+  io_testing::TempDir dir_{"flagfile_test"};
 };
 
 TEST_F(ReadFlagfileTest, IncludesAreReadInPlaceAndUnknownFlagsCounted) {
@@ -94,24 +73,23 @@ TEST_F(ReadFlagfileTest, IncludesAreReadInPlaceAndUnknownFlagsCounted) {
 
 TEST_F(ReadFlagfileTest, MalformedFilesAreNamed) {
   const auto all = [](const std::string&) { return true; };
-  const std::string missing = (dir_ / "missing.flags").string();
-  EXPECT_NE(MessageOf([&] { ReadFlagfile(missing, all); }).find(missing),
-            std::string::npos);
+  const std::string missing = dir_.path() + "/missing.flags";
+  io_testing::ExpectErrorContains([&] { ReadFlagfile(missing, all); },
+                                  {"cannot read flagfile " + missing});
 
   const std::string bare = Write("bare.flags", "--a=1\n--flagfile\n");
-  EXPECT_EQ(MessageOf([&] { ReadFlagfile(bare, all); }),
-            bare + ":2: --flagfile names no file");
+  io_testing::ExpectErrorContains([&] { ReadFlagfile(bare, all); },
+                                  {bare + ":2: --flagfile names no file"});
 
   const std::string nameless = Write("nameless.flags", "\n\n  --=1\n");
-  EXPECT_EQ(MessageOf([&] { ReadFlagfile(nameless, all); }),
-            nameless + ":3: '--=1' names no flag");
+  io_testing::ExpectErrorContains([&] { ReadFlagfile(nameless, all); },
+                                  {nameless + ":3: '--=1' names no flag"});
 
-  const std::string first = (dir_ / "first.flags").string();
+  const std::string first = dir_.path() + "/first.flags";
   const std::string second = Write("second.flags", "--flagfile=" + first);
   Write("first.flags", "--flagfile=" + second + "\n");
-  EXPECT_NE(
-      MessageOf([&] { ReadFlagfile(first, all); }).find("includes itself"),
-      std::string::npos);
+  io_testing::ExpectErrorContains([&] { ReadFlagfile(first, all); },
+                                  {"flagfile " + first + " includes itself"});
 }
 
 }  // namespace
