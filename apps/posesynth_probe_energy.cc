@@ -6,8 +6,10 @@
 // and both energies along the path from the truth to the estimate; around
 // the truth, both energies along the Ceres stage's six tangent axes,
 // (--probe_depth_shift_px) with the observed depth moved towards and away
-// from the camera, and (--probe_channel_swaps, a CNN --energy) the learned
-// energy along the axes with one input channel moved at a time.
+// from the camera, (--probe_channel_swaps, a CNN --energy) the learned
+// energy along the axes with one input channel moved at a time, and
+// (--probe_estimate_channel_swaps, a CNN --energy) which input channels make
+// it prefer its wrong estimates to the truth.
 //
 //   posesynth_probe_energy --flagfile=configs/paper.flags --dataset=H
 //       --split=test --forest=f.bin --energy=cnn --cnn_weights=w.pscnn
@@ -15,7 +17,8 @@
 // prints the tables (also in /tmp/probe.txt) and writes
 // /tmp/probe_{instances,paths,profiles}.csv, /tmp/probe_profiles.png,
 // /tmp/probe_paths.png and, with depth shifts, /tmp/probe_depth_shifts.csv,
-// with channel swaps, /tmp/probe_channel_swaps.csv.
+// with channel swaps, /tmp/probe_channel_swaps.csv, with swaps at the
+// estimates, /tmp/probe_estimate_swaps.csv.
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -60,6 +63,9 @@ DEFINE_int32(probe_depth_shift_px, 0,
 DEFINE_bool(probe_channel_swaps, false,
             "the CNN --energy along the profiles with one input channel "
             "moved with the pose at a time, the others at the truth's");
+DEFINE_bool(probe_estimate_channel_swaps, false,
+            "the CNN --energy's networks between the truth and its "
+            "estimate with one input channel swapped at a time");
 DEFINE_double(probe_occlusion_split, 0.2,
               "the occlusion that splits the table's groups");
 DEFINE_string(probe_output, "",
@@ -110,12 +116,17 @@ int Run() {
         "--probe_channel_swaps needs a CNN --energy and --probe_profile_px > "
         "0");
   }
+  if (FLAGS_probe_estimate_channel_swaps &&
+      !dynamic_cast<CnnEnergy*>(probed.get())) {
+    throw Error("--probe_estimate_channel_swaps needs a CNN --energy");
+  }
   MakeProbeEnergy(FLAGS_probe_reference_energy);
   EnergyProbeOptions options;
   options.path_points = FLAGS_probe_path_points;
   options.profile_offsets_px = SymmetricOffsets(FLAGS_probe_profile_px);
   options.depth_shifts_px = SymmetricOffsets(FLAGS_probe_depth_shift_px);
   options.channel_swaps = FLAGS_probe_channel_swaps;
+  options.estimate_channel_swaps = FLAGS_probe_estimate_channel_swaps;
 
   LOG(INFO) << "posesynth_probe_energy: seed " << FLAGS_seed << ", E_a "
             << FLAGS_energy << ", E_b " << FLAGS_probe_reference_energy << "\n"
@@ -190,6 +201,9 @@ int Run() {
       (options.channel_swaps
            ? "\n" + ProbeChannelSwapTable(all, options.profile_offsets_px,
                                           FLAGS_energy)
+           : std::string()) +
+      (options.estimate_channel_swaps
+           ? "\n" + ProbeEstimateSwapTable(all, FLAGS_energy)
            : std::string());
   std::printf("\n%zu instances, %zu frames, seed %llu\n%s", all.size(),
               frames.size(), static_cast<unsigned long long>(FLAGS_seed),
@@ -218,6 +232,10 @@ int Run() {
       WriteFileAtomically(
           out + "_channel_swaps.csv",
           ProbeChannelSwapsCsv(all, options.profile_offsets_px));
+    }
+    if (options.estimate_channel_swaps) {
+      WriteFileAtomically(out + "_estimate_swaps.csv",
+                          ProbeEstimateSwapsCsv(all));
     }
     LOG(INFO) << "wrote " << out << ".txt, " << out << "_instances.csv, " << out
               << "_paths.csv, " << out << "_paths.png"

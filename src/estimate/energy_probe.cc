@@ -166,6 +166,11 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
     throw Error(
         "ProbeInstance: channel swaps need profiles and a CNN energy as E_a");
   }
+  if (options.estimate_channel_swaps && cnn_a == nullptr) {
+    throw Error(
+        "ProbeInstance: channel swaps at the estimate need a CNN energy as "
+        "E_a");
+  }
   EnergyProbeRecord record;
   record.truth_energy_a = energy_a.Evaluate(observation, truth);
   record.truth_energy_b = energy_b.Evaluate(observation, truth);
@@ -177,6 +182,17 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
             options.path_points);
   ScorePath(record.b, energy_a, energy_b, observation, truth, errors,
             options.path_points);
+  if (options.estimate_channel_swaps && record.a.found) {
+    const Pose& estimate = record.a.estimate;
+    const std::vector<double> f = cnn_a->NetworkEnergies(
+        cnn_a->MakeInput(observation, {truth, estimate}));
+    record.truth_network_energy_a = f[0];
+    record.estimate_network_energy_a = f[1];
+    record.swap_to_estimate_a =
+        ChannelSwapEnergies(*cnn_a, observation, truth, {estimate});
+    record.swap_to_truth_a =
+        ChannelSwapEnergies(*cnn_a, observation, estimate, {truth});
+  }
   if (!options.profile_offsets_px.empty()) {
     const std::vector<Pose> profile = AxisProfilePoses(
         *observation.camera, truth, observation.model->info.diameter_mm,
@@ -323,6 +339,31 @@ std::string ProbeChannelSwapsCsv(const std::vector<EnergyProbeRecord>& records,
         }
       }
     }
+  }
+  return out.str();
+}
+
+std::string ProbeEstimateSwapsCsv(
+    const std::vector<EnergyProbeRecord>& records) {
+  constexpr size_t kChannels = CnnEnergy::kNumChannels;
+  std::ostringstream out;
+  out << "scene_id,im_id,gt_index,obj_id,visib_fract,a_correct,"
+         "truth_network_energy,estimate_network_energy";
+  for (const char* side : {"to_estimate_", "to_truth_"})
+    for (const char* channel : kCnnChannelNames) out << ',' << side << channel;
+  out << '\n';
+  for (const EnergyProbeRecord& r : records) {
+    if (r.swap_to_estimate_a.size() != kChannels ||
+        r.swap_to_truth_a.size() != kChannels)
+      continue;
+    InstanceKey(out, r);
+    out << ',' << Number(r.visib_fract) << ',' << (r.a.correct ? 1 : 0) << ','
+        << Number(r.truth_network_energy_a) << ','
+        << Number(r.estimate_network_energy_a);
+    for (const std::vector<double>* side :
+         {&r.swap_to_estimate_a, &r.swap_to_truth_a})
+      for (const double e : *side) out << ',' << Number(e);
+    out << '\n';
   }
   return out.str();
 }

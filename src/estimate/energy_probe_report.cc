@@ -348,6 +348,49 @@ std::string ProbeChannelSwapTable(const std::vector<EnergyProbeRecord>& records,
   return out.str();
 }
 
+std::string ProbeEstimateSwapTable(
+    const std::vector<EnergyProbeRecord>& records, const std::string& name_a) {
+  constexpr int kChannels = CnnEnergy::kNumChannels;
+  std::vector<const EnergyProbeRecord*> preferred;
+  for (const EnergyProbeRecord& r : records) {
+    if (r.a.correct || r.swap_to_estimate_a.size() != kChannels ||
+        r.swap_to_truth_a.size() != kChannels)
+      continue;
+    if (r.truth_network_energy_a > r.estimate_network_energy_a)
+      preferred.push_back(&r);
+  }
+  std::ostringstream out;
+  out << "channels of " << name_a << " at its " << preferred.size()
+      << " wrong estimates it prefers to the truth: median share of the gap "
+         "f(truth) - f(estimate) one channel carries moved alone to the "
+         "estimate's, takes back moved alone to the truth's, and the "
+         "estimates it alone undoes\n";
+  char line[256];
+  NameCell(out, "channel");
+  out << "  carried  taken back  undoes\n";
+  for (int c = 0; c < kChannels; ++c) {
+    std::vector<double> carried, taken_back;
+    int undoes = 0;
+    for (const EnergyProbeRecord* r : preferred) {
+      const double f_truth = r->truth_network_energy_a;
+      const double f_estimate = r->estimate_network_energy_a;
+      const double gap = f_truth - f_estimate;
+      carried.push_back((f_truth - r->swap_to_estimate_a[c]) / gap);
+      taken_back.push_back((r->swap_to_truth_a[c] - f_estimate) / gap);
+      undoes += r->swap_to_truth_a[c] > f_truth;
+    }
+    NameCell(out, kCnnChannelNames[c]);
+    if (preferred.empty()) {
+      out << "        -           -       0\n";
+      continue;
+    }
+    std::snprintf(line, sizeof(line), " %8.2f %11.2f %7d\n",
+                  Quantile(carried, 0.5), Quantile(taken_back, 0.5), undoes);
+    out << line;
+  }
+  return out.str();
+}
+
 namespace {
 
 const cv::Scalar kBlack(0, 0, 0);

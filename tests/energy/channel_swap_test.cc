@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "one_channel_network_testing.h"
 #include "posesynth/cnn/torch_runtime.h"
 #include "synthetic_frame_testing.h"
 
@@ -12,38 +13,10 @@ namespace posesynth {
 namespace {
 
 using testing::MakeSyntheticFrame;
+using testing::NetworkReadingOnly;
+using testing::SmallCnnArchitecture;
 using testing::SyntheticFrame;
 using testing::SyntheticFrameOptions;
-
-CnnArchitecture SmallArchitecture() {
-  CnnArchitecture architecture;
-  architecture.input_size_px = 24;
-  architecture.conv1 = architecture.conv2 = architecture.conv3 = 3;
-  architecture.conv4 = architecture.fc1 = architecture.fc2 = 4;
-  return architecture;
-}
-
-// A small random network whose first convolution reads channel `channel`
-// alone (its C1 weights on the other input channels are zero), so that its
-// energy depends on that channel only.
-std::shared_ptr<EnergyNetwork> NetworkReadingOnly(int channel) {
-  const CnnArchitecture architecture = SmallArchitecture();
-  Rng rng(5);
-  auto network = std::make_shared<EnergyNetwork>(architecture, rng);
-  std::vector<float> parameters = network->Parameters();
-  // C1's weight comes first: conv1 x 6 x 3 x 3.
-  for (int out = 0; out < architecture.conv1; ++out) {
-    for (int in = 0; in < CnnEnergy::kNumChannels; ++in) {
-      if (in == channel) continue;
-      for (int k = 0; k < 9; ++k) {
-        parameters[(out * CnnEnergy::kNumChannels + in) * 9 + k] = 0.0f;
-      }
-    }
-  }
-  network->SetParameters(parameters);
-  network->ScaleOutputLayer(1000.0);  // as training starts (Sec. 4.2)
-  return network;
-}
 
 class ChannelSwapTest : public ::testing::Test {
  protected:
@@ -100,7 +73,7 @@ TEST_F(ChannelSwapTest, OnlyTheChannelTheNetworkReadsCarriesItsChange) {
 
 TEST_F(ChannelSwapTest, TheReferenceItselfGivesItsEnergyInEveryChannel) {
   Rng rng(3);
-  CnnEnergy energy(std::make_shared<EnergyNetwork>(SmallArchitecture(), rng),
+  CnnEnergy energy(std::make_shared<EnergyNetwork>(SmallCnnArchitecture(), rng),
                    CnnEnergyConfig());
   const double f = energy.Evaluate(frame_.observation(), frame_.truth);
   const std::vector<double> swapped = ChannelSwapEnergies(

@@ -192,6 +192,42 @@ TEST(ProbeChannelSwapTableTest, OffsetsOfTheLowestSampleAndTzAsymmetry) {
       << table;
 }
 
+TEST(ProbeEstimateSwapTableTest, SharesOfThePreferenceEachChannelCarries) {
+  // f(truth) = 3, f(estimate) = 1: a gap of 2. Moved alone to the
+  // estimate's, the probability lowers the truth to 1 (all the gap) and the
+  // coordinates to 2 (half); moved alone to the truth's, the probability
+  // raises the estimate to 4 (above the truth: it undoes the choice).
+  EnergyProbeRecord r;
+  r.truth_network_energy_a = 3;
+  r.estimate_network_energy_a = 1;
+  r.swap_to_estimate_a = {3, 3, 3, 3, 1, 2};
+  r.swap_to_truth_a = {1, 1, 1, 1, 4, 2};
+  EnergyProbeRecord correct = r;  // a correct estimate: left out
+  correct.a.correct = true;
+  EnergyProbeRecord truth_lower = r;  // f prefers the truth: left out
+  truth_lower.estimate_network_energy_a = 5;
+  EnergyProbeRecord no_swaps = r;  // not asked for: left out
+  no_swaps.swap_to_truth_a.clear();
+  const std::string table =
+      ProbeEstimateSwapTable({r, correct, truth_lower, no_swaps}, "f");
+  EXPECT_NE(table.find("channels of f at its 1 wrong estimates"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("observed_depth       0.00        0.00       0"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("probability          1.00        1.50       1"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("coordinates          0.50        0.50       0"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(ProbeEstimateSwapTable({correct}, "f")
+                .find("probability"
+                      "             -"),
+            std::string::npos);
+}
+
 TEST(DrawProbeTest, DrawsCurvesOnWhite) {
   const std::vector<double> offsets = {-1, 0, 1};
   EnergyProbeRecord record;

@@ -7,11 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "../energy/one_channel_network_testing.h"
 #include "../energy/synthetic_frame_testing.h"
 #include "posesynth/cnn/torch_runtime.h"
 #include "posesynth/core/error.h"
 #include "posesynth/core/se3.h"
 #include "posesynth/energy/brachmann_energy.h"
+#include "posesynth/energy/channel_swap.h"
 #include "posesynth/energy/cnn_energy.h"
 #include "posesynth/energy/oracle_energy.h"
 #include "posesynth/estimate/ceres_refinement.h"
@@ -21,6 +23,7 @@ namespace posesynth {
 namespace {
 
 using testing::MakeSyntheticFrame;
+using testing::NetworkReadingOnly;
 using testing::SyntheticFrame;
 using testing::SyntheticFrameOptions;
 
@@ -236,6 +239,54 @@ TEST_F(ProbeInstanceTest, ChannelSwapsOfACnnEnergyStartFromTheTruthsEnergy) {
                Error);
 }
 
+TEST_F(ProbeInstanceTest, SwapsAtTheEstimateMoveOneChannelEachWay) {
+  // A network that reads channel c alone: moving c from the truth's input to
+  // the estimate's gives the estimate's energy, moving any other channel the
+  // truth's; moving channels from the estimate's input to the truth's the
+  // other way round.
+  ConfigureAllocatorForTorch(2);
+  const PoseErrors errors(frame_.model);
+  PoseEstimator by_brachmann(config_, brachmann_);
+  EnergyProbeOptions options;
+  options.estimate_channel_swaps = true;
+  int channels_that_differ = 0;
+  for (int c = 0; c < CnnEnergy::kNumChannels; ++c) {
+    CnnEnergy cnn(NetworkReadingOnly(c), CnnEnergyConfig());
+    PoseEstimator by_cnn(config_, cnn);
+    const EnergyProbeRecord record =
+        ProbeInstance(by_cnn, by_brachmann, frame_.observation(), frame_.truth,
+                      errors, options, 7, AblationInstanceKey(1, 2, 0));
+    ASSERT_TRUE(record.a.found);
+    const double f_truth = record.truth_network_energy_a;
+    const double f_estimate = record.estimate_network_energy_a;
+    // No Brachmann term: the networks' energies are the energies.
+    EXPECT_NEAR(f_truth, record.truth_energy_a, 1e-6 * (1 + std::abs(f_truth)));
+    EXPECT_NEAR(f_estimate, record.a.estimate_energy_a,
+                1e-6 * (1 + std::abs(f_estimate)));
+    const double tolerance =
+        1e-6 * (1 + std::abs(f_truth) + std::abs(f_estimate));
+    channels_that_differ += std::abs(f_truth - f_estimate) > 100 * tolerance;
+    ASSERT_EQ(record.swap_to_estimate_a.size(), 6u);
+    ASSERT_EQ(record.swap_to_truth_a.size(), 6u);
+    for (int s = 0; s < CnnEnergy::kNumChannels; ++s) {
+      EXPECT_NEAR(record.swap_to_estimate_a[s], s == c ? f_estimate : f_truth,
+                  tolerance)
+          << "reads " << kCnnChannelNames[c] << ", moved "
+          << kCnnChannelNames[s];
+      EXPECT_NEAR(record.swap_to_truth_a[s], s == c ? f_truth : f_estimate,
+                  tolerance)
+          << "reads " << kCnnChannelNames[c] << ", moved "
+          << kCnnChannelNames[s];
+    }
+  }
+  // The estimate differs from the truth in what most networks read.
+  EXPECT_GE(channels_that_differ, 3);
+  // Brachmann's energy has no channels.
+  EXPECT_THROW(ProbeInstance(by_brachmann, by_brachmann, frame_.observation(),
+                             frame_.truth, errors, options, 7, 1),
+               Error);
+}
+
 TEST(ProbeCsvTest, OneRowPerInstancePathPointAndProfileSample) {
   EnergyProbeRecord record;
   record.scene_id = 3;
@@ -271,6 +322,19 @@ TEST(ProbeCsvTest, OneRowPerInstancePathPointAndProfileSample) {
       << swaps;
   EXPECT_NE(swaps.find("3,4,0,8,observed_depth,rx,-1,0"), std::string::npos)
       << swaps;
+  // Swaps at the estimate: one row for the record that holds them.
+  EnergyProbeRecord at_estimate = record;
+  at_estimate.truth_network_energy_a = 2;
+  at_estimate.estimate_network_energy_a = 1;
+  at_estimate.swap_to_estimate_a = {10, 11, 12, 13, 14, 15};
+  at_estimate.swap_to_truth_a = {20, 21, 22, 23, 24, 25};
+  const std::string estimate_swaps =
+      ProbeEstimateSwapsCsv({record, at_estimate});
+  EXPECT_EQ(lines(estimate_swaps), 1 + 1);
+  EXPECT_NE(estimate_swaps.find("to_truth_coordinates\n3,4,0,8,1,0,2,1,10,11,"
+                                "12,13,14,15,20,21,22,23,24,25\n"),
+            std::string::npos)
+      << estimate_swaps;
 }
 
 }  // namespace

@@ -140,6 +140,12 @@ TEST_F(ProbeEnergyAppTest, BadFlagsAreNamedAndExitWithOne) {
             1);
   EXPECT_NE(ReadText(log).find("--probe_channel_swaps"), std::string::npos)
       << ReadText(log);
+  EXPECT_EQ(testing::RunProgram(
+                kApp, Flags() + " --probe_estimate_channel_swaps", log),
+            1);
+  EXPECT_NE(ReadText(log).find("--probe_estimate_channel_swaps needs a CNN"),
+            std::string::npos)
+      << ReadText(log);
 }
 
 }  // namespace

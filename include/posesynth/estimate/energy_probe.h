@@ -26,7 +26,8 @@ namespace posesynth {
 //     (PathPoses);
 // and both energies around the truth along the six pixel-scaled tangent
 // axes of the Ceres stage (AxisProfilePoses), and for a learned E_a which of
-// its input channels carries its change along them (ChannelSwapEnergies).
+// its input channels carries its change along them and which carry its
+// preference of its own estimate over the truth (ChannelSwapEnergies).
 
 // Poses on the path from `from` to `to` at t = i / (n - 1), i = 0..n-1
 // (InterpolatePose: the rotation's geodesic, a straight line in
@@ -90,6 +91,17 @@ struct EnergyProbeRecord {
   // ChannelSwapEnergies(truth, AxisProfilePoses(truth, profile_offsets_px))
   // of E_a: channel c, axis a, offset k at (c * 6 + a) * offsets + k.
   std::vector<double> channel_swap_energy_a;
+  // Between the truth H_gt and E_a's estimate H_a, for a learned E_a: its
+  // networks' energies f(H_gt), f(H_a) (no alpha E_B term) and, for each
+  // channel c (kCnnChannelNames),
+  //   to_estimate[c] = f(x(H_gt) with channel c := x_c(H_a)),
+  //   to_truth[c]    = f(x(H_a) with channel c := x_c(H_gt)):
+  // where f prefers H_a (f(H_a) < f(H_gt)), the channels whose to_estimate
+  // falls towards f(H_a) carry the preference on their own, and those whose
+  // to_truth rises above f(H_gt) undo it on their own. Empty when not asked
+  // for or when E_a found no estimate.
+  double truth_network_energy_a = 0.0, estimate_network_energy_a = 0.0;
+  std::vector<double> swap_to_estimate_a, swap_to_truth_a;
 };
 
 // E_a's channel swaps of channel c along `axis` (n offsets) from a record
@@ -104,6 +116,9 @@ struct EnergyProbeOptions {
   // E_a's channel swaps along the profiles (E_a must be a CnnEnergy and the
   // profiles must be asked for).
   bool channel_swaps = false;
+  // E_a's channel swaps between the truth and its estimate (E_a must be a
+  // CnnEnergy; needs no profiles).
+  bool estimate_channel_swaps = false;
 };
 
 // Probes one instance. The two estimators share the hypothesis stage's
@@ -133,5 +148,10 @@ std::string ProbeDepthShiftsCsv(const std::vector<EnergyProbeRecord>& records,
 // offset_px, E_a's network energy).
 std::string ProbeChannelSwapsCsv(const std::vector<EnergyProbeRecord>& records,
                                  const std::vector<double>& offsets_px);
+// One row per instance with swaps between the truth and E_a's estimate
+// (probe_estimate_swaps.csv: a_correct, f(H_gt), f(H_a), to_estimate_<c>,
+// to_truth_<c> for each channel c).
+std::string ProbeEstimateSwapsCsv(
+    const std::vector<EnergyProbeRecord>& records);
 
 }  // namespace posesynth

@@ -83,6 +83,16 @@ std::string ProbeChannelSwapTable(const std::vector<EnergyProbeRecord>& records,
                                   const std::vector<double>& offsets_px,
                                   const std::string& name_a);
 
+// Which input channels make E_a's networks prefer its wrong estimate H_a to
+// the truth (the records' swaps between them), over the wrong estimates with
+// gap = f(H_gt) - f(H_a) > 0: per channel c the median share of the gap it
+// carries on its own, (f(H_gt) - to_estimate[c]) / gap, the median share it
+// takes back on its own, (to_truth[c] - f(H_a)) / gap, and how many of the
+// estimates it alone undoes (to_truth[c] > f(H_gt)). Both shares are 1 for a
+// channel that carries the whole preference, 0 for one that carries none.
+std::string ProbeEstimateSwapTable(
+    const std::vector<EnergyProbeRecord>& records, const std::string& name_a);
+
 // The profiles as one panel per tangent axis: for each energy the median
 // over instances of its profile normalised to [0, 1] (E - min) / (max - min)
 // per instance, with the 25th and 75th percentiles. CV_8UC3 BGR on white.
