@@ -192,6 +192,11 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
         ChannelSwapEnergies(*cnn_a, observation, truth, {estimate});
     record.swap_to_truth_a =
         ChannelSwapEnergies(*cnn_a, observation, estimate, {truth});
+    constexpr int kProbability = 4;
+    const std::vector<double> inside = EnergiesWithChannelClearedOutsideRender(
+        *cnn_a, observation, {truth, estimate}, kProbability, -1.0f);
+    record.truth_probability_inside_energy_a = inside[0];
+    record.estimate_probability_inside_energy_a = inside[1];
   }
   if (!options.profile_offsets_px.empty()) {
     const std::vector<Pose> profile = AxisProfilePoses(
@@ -351,7 +356,7 @@ std::string ProbeEstimateSwapsCsv(
          "truth_network_energy,estimate_network_energy";
   for (const char* side : {"to_estimate_", "to_truth_"})
     for (const char* channel : kCnnChannelNames) out << ',' << side << channel;
-  out << '\n';
+  out << ",truth_probability_inside,estimate_probability_inside\n";
   for (const EnergyProbeRecord& r : records) {
     if (r.swap_to_estimate_a.size() != kChannels ||
         r.swap_to_truth_a.size() != kChannels)
@@ -363,7 +368,8 @@ std::string ProbeEstimateSwapsCsv(
     for (const std::vector<double>* side :
          {&r.swap_to_estimate_a, &r.swap_to_truth_a})
       for (const double e : *side) out << ',' << Number(e);
-    out << '\n';
+    out << ',' << Number(r.truth_probability_inside_energy_a) << ','
+        << Number(r.estimate_probability_inside_energy_a) << '\n';
   }
   return out.str();
 }

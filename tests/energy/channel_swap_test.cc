@@ -7,6 +7,7 @@
 
 #include "one_channel_network_testing.h"
 #include "posesynth/cnn/torch_runtime.h"
+#include "posesynth/core/error.h"
 #include "synthetic_frame_testing.h"
 
 namespace posesynth {
@@ -83,6 +84,47 @@ TEST_F(ChannelSwapTest, TheReferenceItselfGivesItsEnergyInEveryChannel) {
   EXPECT_TRUE(
       ChannelSwapEnergies(energy, frame_.observation(), frame_.truth, {})
           .empty());
+}
+
+TEST_F(ChannelSwapTest, ClearingAChannelOutsideTheRenderKeepsItInside) {
+  constexpr int kRenderedMask = 2, kProbability = 4;
+  const Pose turned = Moved()[0];
+  const std::vector<Pose> poses = {frame_.truth, turned};
+  // A network that does not read the probability does not see it cleared.
+  CnnEnergy depth_only(NetworkReadingOnly(0), CnnEnergyConfig());
+  const std::vector<double> f_depth =
+      depth_only.EvaluateBatch(frame_.observation(), poses);
+  const std::vector<double> cleared_depth =
+      EnergiesWithChannelClearedOutsideRender(depth_only, frame_.observation(),
+                                              poses, kProbability, -1.0f);
+  ASSERT_EQ(cleared_depth.size(), 2u);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NEAR(cleared_depth[i], f_depth[i],
+                1e-6 * (1 + std::abs(f_depth[i])));
+  // The frame's probability is the object's visible mask: -1 outside the
+  // truth's render already, so clearing it there changes nothing; outside
+  // the turned pose's render it holds the object's pixels, which clearing
+  // removes.
+  CnnEnergy probability_only(NetworkReadingOnly(kProbability),
+                             CnnEnergyConfig());
+  const std::vector<double> f =
+      probability_only.EvaluateBatch(frame_.observation(), poses);
+  const std::vector<double> cleared = EnergiesWithChannelClearedOutsideRender(
+      probability_only, frame_.observation(), poses, kProbability, -1.0f);
+  EXPECT_NEAR(cleared[0], f[0], 1e-6 * (1 + std::abs(f[0])));
+  EXPECT_GT(std::abs(cleared[1] - f[1]), 1e-5 * (1 + std::abs(f[1])));
+  // The mask itself is -1 wherever it is cleared.
+  CnnEnergy mask_only(NetworkReadingOnly(kRenderedMask), CnnEnergyConfig());
+  const std::vector<double> f_mask =
+      mask_only.EvaluateBatch(frame_.observation(), poses);
+  const std::vector<double> cleared_mask =
+      EnergiesWithChannelClearedOutsideRender(mask_only, frame_.observation(),
+                                              poses, kRenderedMask, -1.0f);
+  for (int i = 0; i < 2; ++i)
+    EXPECT_NEAR(cleared_mask[i], f_mask[i], 1e-6 * (1 + std::abs(f_mask[i])));
+  EXPECT_THROW(EnergiesWithChannelClearedOutsideRender(
+                   mask_only, frame_.observation(), poses, 6, -1.0f),
+               Error);
 }
 
 }  // namespace

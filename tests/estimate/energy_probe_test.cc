@@ -278,6 +278,13 @@ TEST_F(ProbeInstanceTest, SwapsAtTheEstimateMoveOneChannelEachWay) {
           << "reads " << kCnnChannelNames[c] << ", moved "
           << kCnnChannelNames[s];
     }
+    // Clearing the probability outside the render changes nothing for a
+    // network that does not read it.
+    if (c != 4) {
+      EXPECT_NEAR(record.truth_probability_inside_energy_a, f_truth, tolerance);
+      EXPECT_NEAR(record.estimate_probability_inside_energy_a, f_estimate,
+                  tolerance);
+    }
   }
   // The estimate differs from the truth in what most networks read.
   EXPECT_GE(channels_that_differ, 3);
@@ -328,12 +335,15 @@ TEST(ProbeCsvTest, OneRowPerInstancePathPointAndProfileSample) {
   at_estimate.estimate_network_energy_a = 1;
   at_estimate.swap_to_estimate_a = {10, 11, 12, 13, 14, 15};
   at_estimate.swap_to_truth_a = {20, 21, 22, 23, 24, 25};
+  at_estimate.truth_probability_inside_energy_a = 30;
+  at_estimate.estimate_probability_inside_energy_a = 31;
   const std::string estimate_swaps =
       ProbeEstimateSwapsCsv({record, at_estimate});
   EXPECT_EQ(lines(estimate_swaps), 1 + 1);
-  EXPECT_NE(estimate_swaps.find("to_truth_coordinates\n3,4,0,8,1,0,2,1,10,11,"
-                                "12,13,14,15,20,21,22,23,24,25\n"),
-            std::string::npos)
+  EXPECT_NE(
+      estimate_swaps.find("estimate_probability_inside\n3,4,0,8,1,0,2,1,10,11,"
+                          "12,13,14,15,20,21,22,23,24,25,30,31\n"),
+      std::string::npos)
       << estimate_swaps;
 }
 

@@ -29,4 +29,15 @@ std::vector<double> ChannelSwapEnergies(CnnEnergy& energy,
                                         const Pose& reference,
                                         const std::vector<Pose>& poses);
 
+// The networks' energies at `poses` with input channel `channel` set to
+// `value` wherever the pose's rendered mask (channel 2) is negative, the
+// other channels as they are: f without what it reads of that channel
+// beyond the silhouette, where Brachmann's energy reads nothing (for the
+// probability, channel 4, and value -1: no forest evidence outside the
+// render). The alpha E_B term is left out, as above. Throws
+// posesynth::Error for a channel outside 0..5.
+std::vector<double> EnergiesWithChannelClearedOutsideRender(
+    CnnEnergy& energy, const Observation& observation,
+    const std::vector<Pose>& poses, int channel, float value);
+
 }  // namespace posesynth

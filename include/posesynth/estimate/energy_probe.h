@@ -102,6 +102,11 @@ struct EnergyProbeRecord {
   // for or when E_a found no estimate.
   double truth_network_energy_a = 0.0, estimate_network_energy_a = 0.0;
   std::vector<double> swap_to_estimate_a, swap_to_truth_a;
+  // f(H_gt), f(H_a) with the probability channel -1 outside each pose's
+  // render (EnergiesWithChannelClearedOutsideRender): f without the forest's
+  // evidence beyond the silhouette.
+  double truth_probability_inside_energy_a = 0.0;
+  double estimate_probability_inside_energy_a = 0.0;
 };
 
 // E_a's channel swaps of channel c along `axis` (n offsets) from a record
@@ -150,7 +155,8 @@ std::string ProbeChannelSwapsCsv(const std::vector<EnergyProbeRecord>& records,
                                  const std::vector<double>& offsets_px);
 // One row per instance with swaps between the truth and E_a's estimate
 // (probe_estimate_swaps.csv: a_correct, f(H_gt), f(H_a), to_estimate_<c>,
-// to_truth_<c> for each channel c).
+// to_truth_<c> for each channel c, f(H_gt) and f(H_a) with the probability
+// inside the render alone).
 std::string ProbeEstimateSwapsCsv(
     const std::vector<EnergyProbeRecord>& records);
 
