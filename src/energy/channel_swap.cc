@@ -30,21 +30,25 @@ std::vector<double> ChannelSwapEnergies(CnnEnergy& energy,
   return energy.NetworkEnergies(swapped);
 }
 
-std::vector<double> EnergiesWithChannelClearedOutsideRender(
-    CnnEnergy& energy, const Observation& observation,
-    const std::vector<Pose>& poses, int channel, float value) {
+std::vector<double> EnergiesWithChannelSet(CnnEnergy& energy,
+                                           const Observation& observation,
+                                           const std::vector<Pose>& poses,
+                                           int channel, float value,
+                                           RenderRegion region) {
   constexpr int kRenderedMask = 2;
   if (channel < 0 || channel >= CnnEnergy::kNumChannels) {
-    throw Error("EnergiesWithChannelClearedOutsideRender: channel " +
-                std::to_string(channel) + " is not one of 0..5");
+    throw Error("EnergiesWithChannelSet: channel " + std::to_string(channel) +
+                " is not one of 0..5");
   }
   if (poses.empty()) return {};
   CnnInput input = energy.MakeInput(observation, poses);
   for (int k = 0; k < input.batch; ++k) {
     for (int row = 0; row < input.size_px; ++row) {
       for (int col = 0; col < input.size_px; ++col) {
-        if (input.at(k, kRenderedMask, row, col) < 0.0f)
-          input.at(k, channel, row, col) = value;
+        const float mask = input.at(k, kRenderedMask, row, col);
+        const bool in_region =
+            region == RenderRegion::kInside ? mask > 0.0f : mask < 0.0f;
+        if (in_region) input.at(k, channel, row, col) = value;
       }
     }
   }

@@ -192,11 +192,18 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
         ChannelSwapEnergies(*cnn_a, observation, truth, {estimate});
     record.swap_to_truth_a =
         ChannelSwapEnergies(*cnn_a, observation, estimate, {truth});
-    constexpr int kProbability = 4;
-    const std::vector<double> inside = EnergiesWithChannelClearedOutsideRender(
-        *cnn_a, observation, {truth, estimate}, kProbability, -1.0f);
+    constexpr int kProbability = 4, kCoordinates = 5;
+    const std::vector<Pose> both = {truth, estimate};
+    const std::vector<double> inside = EnergiesWithChannelSet(
+        *cnn_a, observation, both, kProbability, -1.0f, RenderRegion::kOutside);
     record.truth_probability_inside_energy_a = inside[0];
     record.estimate_probability_inside_energy_a = inside[1];
+    record.truth_exact_probability_energy_a =
+        EnergiesWithChannelSet(*cnn_a, observation, {truth}, kProbability, 1.0f,
+                               RenderRegion::kInside)[0];
+    record.truth_exact_coordinates_energy_a =
+        EnergiesWithChannelSet(*cnn_a, observation, {truth}, kCoordinates, 0.0f,
+                               RenderRegion::kInside)[0];
   }
   if (!options.profile_offsets_px.empty()) {
     const std::vector<Pose> profile = AxisProfilePoses(
@@ -356,7 +363,8 @@ std::string ProbeEstimateSwapsCsv(
          "truth_network_energy,estimate_network_energy";
   for (const char* side : {"to_estimate_", "to_truth_"})
     for (const char* channel : kCnnChannelNames) out << ',' << side << channel;
-  out << ",truth_probability_inside,estimate_probability_inside\n";
+  out << ",truth_probability_inside,estimate_probability_inside,"
+         "truth_exact_probability,truth_exact_coordinates\n";
   for (const EnergyProbeRecord& r : records) {
     if (r.swap_to_estimate_a.size() != kChannels ||
         r.swap_to_truth_a.size() != kChannels)
@@ -369,7 +377,9 @@ std::string ProbeEstimateSwapsCsv(
          {&r.swap_to_estimate_a, &r.swap_to_truth_a})
       for (const double e : *side) out << ',' << Number(e);
     out << ',' << Number(r.truth_probability_inside_energy_a) << ','
-        << Number(r.estimate_probability_inside_energy_a) << '\n';
+        << Number(r.estimate_probability_inside_energy_a) << ','
+        << Number(r.truth_exact_probability_energy_a) << ','
+        << Number(r.truth_exact_coordinates_energy_a) << '\n';
   }
   return out.str();
 }

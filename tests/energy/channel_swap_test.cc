@@ -86,45 +86,68 @@ TEST_F(ChannelSwapTest, TheReferenceItselfGivesItsEnergyInEveryChannel) {
           .empty());
 }
 
-TEST_F(ChannelSwapTest, ClearingAChannelOutsideTheRenderKeepsItInside) {
-  constexpr int kRenderedMask = 2, kProbability = 4;
-  const Pose turned = Moved()[0];
-  const std::vector<Pose> poses = {frame_.truth, turned};
-  // A network that does not read the probability does not see it cleared.
+TEST_F(ChannelSwapTest, SetsAChannelInsideOrOutsideTheRenderOnly) {
+  constexpr int kRenderedMask = 2, kProbability = 4, kCoordinates = 5;
+  const std::vector<Pose> poses = {frame_.truth, Moved()[0]};
+  const auto set = [&](CnnEnergy& energy, int channel, float value,
+                       RenderRegion region) {
+    return EnergiesWithChannelSet(energy, frame_.observation(), poses, channel,
+                                  value, region);
+  };
+  const auto expect_near = [](double a, double b, const char* what) {
+    EXPECT_NEAR(a, b, 1e-6 * (1 + std::abs(b))) << what;
+  };
+  const auto expect_apart = [](double a, double b, const char* what) {
+    EXPECT_GT(std::abs(a - b), 1e-5 * (1 + std::abs(b))) << what;
+  };
+  // A network that does not read the probability does not see it set.
   CnnEnergy depth_only(NetworkReadingOnly(0), CnnEnergyConfig());
   const std::vector<double> f_depth =
       depth_only.EvaluateBatch(frame_.observation(), poses);
-  const std::vector<double> cleared_depth =
-      EnergiesWithChannelClearedOutsideRender(depth_only, frame_.observation(),
-                                              poses, kProbability, -1.0f);
-  ASSERT_EQ(cleared_depth.size(), 2u);
-  for (int i = 0; i < 2; ++i)
-    EXPECT_NEAR(cleared_depth[i], f_depth[i],
-                1e-6 * (1 + std::abs(f_depth[i])));
+  const std::vector<double> depth_set =
+      set(depth_only, kProbability, -1.0f, RenderRegion::kOutside);
+  ASSERT_EQ(depth_set.size(), 2u);
+  for (int i = 0; i < 2; ++i) expect_near(depth_set[i], f_depth[i], "depth");
   // The frame's probability is the object's visible mask: -1 outside the
-  // truth's render already, so clearing it there changes nothing; outside
-  // the turned pose's render it holds the object's pixels, which clearing
-  // removes.
+  // truth's render, so clearing it there changes nothing; the turned pose's
+  // render misses object pixels, so there it does.
   CnnEnergy probability_only(NetworkReadingOnly(kProbability),
                              CnnEnergyConfig());
-  const std::vector<double> f =
+  const std::vector<double> f_probability =
       probability_only.EvaluateBatch(frame_.observation(), poses);
-  const std::vector<double> cleared = EnergiesWithChannelClearedOutsideRender(
-      probability_only, frame_.observation(), poses, kProbability, -1.0f);
-  EXPECT_NEAR(cleared[0], f[0], 1e-6 * (1 + std::abs(f[0])));
-  EXPECT_GT(std::abs(cleared[1] - f[1]), 1e-5 * (1 + std::abs(f[1])));
-  // The mask itself is -1 wherever it is cleared.
+  const std::vector<double> outside =
+      set(probability_only, kProbability, -1.0f, RenderRegion::kOutside);
+  expect_near(outside[0], f_probability[0], "probability outside, truth");
+  expect_apart(outside[1], f_probability[1], "probability outside, turned");
+  // The coordinate channel is 0 wherever nothing is rendered, so setting it
+  // to 0 outside changes nothing; inside, the band without depth has no
+  // forest coordinates (1), so setting it to 0 there does.
+  CnnEnergy coordinates_only(NetworkReadingOnly(kCoordinates),
+                             CnnEnergyConfig());
+  const std::vector<double> f_coordinates =
+      coordinates_only.EvaluateBatch(frame_.observation(), poses);
+  const std::vector<double> coordinates_outside =
+      set(coordinates_only, kCoordinates, 0.0f, RenderRegion::kOutside);
+  const std::vector<double> coordinates_inside =
+      set(coordinates_only, kCoordinates, 0.0f, RenderRegion::kInside);
+  for (int i = 0; i < 2; ++i) {
+    expect_near(coordinates_outside[i], f_coordinates[i],
+                "coordinates outside");
+    expect_apart(coordinates_inside[i], f_coordinates[i], "coordinates inside");
+  }
+  // The mask itself is +1 inside and -1 outside.
   CnnEnergy mask_only(NetworkReadingOnly(kRenderedMask), CnnEnergyConfig());
   const std::vector<double> f_mask =
       mask_only.EvaluateBatch(frame_.observation(), poses);
-  const std::vector<double> cleared_mask =
-      EnergiesWithChannelClearedOutsideRender(mask_only, frame_.observation(),
-                                              poses, kRenderedMask, -1.0f);
-  for (int i = 0; i < 2; ++i)
-    EXPECT_NEAR(cleared_mask[i], f_mask[i], 1e-6 * (1 + std::abs(f_mask[i])));
-  EXPECT_THROW(EnergiesWithChannelClearedOutsideRender(
-                   mask_only, frame_.observation(), poses, 6, -1.0f),
-               Error);
+  const std::vector<double> mask_inside =
+      set(mask_only, kRenderedMask, 1.0f, RenderRegion::kInside);
+  const std::vector<double> mask_outside =
+      set(mask_only, kRenderedMask, -1.0f, RenderRegion::kOutside);
+  for (int i = 0; i < 2; ++i) {
+    expect_near(mask_inside[i], f_mask[i], "mask inside");
+    expect_near(mask_outside[i], f_mask[i], "mask outside");
+  }
+  EXPECT_THROW(set(mask_only, 6, -1.0f, RenderRegion::kInside), Error);
 }
 
 }  // namespace

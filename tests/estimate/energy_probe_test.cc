@@ -278,12 +278,16 @@ TEST_F(ProbeInstanceTest, SwapsAtTheEstimateMoveOneChannelEachWay) {
           << "reads " << kCnnChannelNames[c] << ", moved "
           << kCnnChannelNames[s];
     }
-    // Clearing the probability outside the render changes nothing for a
-    // network that does not read it.
+    // Setting the probability or the coordinates changes nothing for a
+    // network that does not read them.
     if (c != 4) {
       EXPECT_NEAR(record.truth_probability_inside_energy_a, f_truth, tolerance);
       EXPECT_NEAR(record.estimate_probability_inside_energy_a, f_estimate,
                   tolerance);
+      EXPECT_NEAR(record.truth_exact_probability_energy_a, f_truth, tolerance);
+    }
+    if (c != 5) {
+      EXPECT_NEAR(record.truth_exact_coordinates_energy_a, f_truth, tolerance);
     }
   }
   // The estimate differs from the truth in what most networks read.
@@ -337,12 +341,14 @@ TEST(ProbeCsvTest, OneRowPerInstancePathPointAndProfileSample) {
   at_estimate.swap_to_truth_a = {20, 21, 22, 23, 24, 25};
   at_estimate.truth_probability_inside_energy_a = 30;
   at_estimate.estimate_probability_inside_energy_a = 31;
+  at_estimate.truth_exact_probability_energy_a = 32;
+  at_estimate.truth_exact_coordinates_energy_a = 33;
   const std::string estimate_swaps =
       ProbeEstimateSwapsCsv({record, at_estimate});
   EXPECT_EQ(lines(estimate_swaps), 1 + 1);
   EXPECT_NE(
-      estimate_swaps.find("estimate_probability_inside\n3,4,0,8,1,0,2,1,10,11,"
-                          "12,13,14,15,20,21,22,23,24,25,30,31\n"),
+      estimate_swaps.find("truth_exact_coordinates\n3,4,0,8,1,0,2,1,10,11,"
+                          "12,13,14,15,20,21,22,23,24,25,30,31,32,33\n"),
       std::string::npos)
       << estimate_swaps;
 }

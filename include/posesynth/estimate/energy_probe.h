@@ -103,10 +103,13 @@ struct EnergyProbeRecord {
   double truth_network_energy_a = 0.0, estimate_network_energy_a = 0.0;
   std::vector<double> swap_to_estimate_a, swap_to_truth_a;
   // f(H_gt), f(H_a) with the probability channel -1 outside each pose's
-  // render (EnergiesWithChannelClearedOutsideRender): f without the forest's
-  // evidence beyond the silhouette.
+  // render (EnergiesWithChannelSet): f without the forest's evidence beyond
+  // the silhouette; and f(H_gt) with the forest right on the truth's render,
+  // the probability +1 there or the coordinates' error 0.
   double truth_probability_inside_energy_a = 0.0;
   double estimate_probability_inside_energy_a = 0.0;
+  double truth_exact_probability_energy_a = 0.0;
+  double truth_exact_coordinates_energy_a = 0.0;
 };
 
 // E_a's channel swaps of channel c along `axis` (n offsets) from a record
@@ -156,7 +159,8 @@ std::string ProbeChannelSwapsCsv(const std::vector<EnergyProbeRecord>& records,
 // One row per instance with swaps between the truth and E_a's estimate
 // (probe_estimate_swaps.csv: a_correct, f(H_gt), f(H_a), to_estimate_<c>,
 // to_truth_<c> for each channel c, f(H_gt) and f(H_a) with the probability
-// inside the render alone).
+// inside the render alone, f(H_gt) with the exact probability and with the
+// exact coordinates on the render).
 std::string ProbeEstimateSwapsCsv(
     const std::vector<EnergyProbeRecord>& records);
 
