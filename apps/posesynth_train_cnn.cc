@@ -181,6 +181,10 @@ DEFINE_double(cnn_target_acceptance,
               "acceptance; 0: fixed sigmas (the paper)");
 DEFINE_int32(cnn_threads, 2, "torch threads");
 DEFINE_uint64(cnn_seed, 1, "seed of initial weights and training");
+DEFINE_double(cnn_probability_dropout, 0.0,
+              "each training image's object probability set to 0 at a "
+              "share u ~ U(0, this) of its pixels, drawn once (posesynth's, "
+              "not in the paper; docs/cnn_energy_probe.md); 0: none");
 
 namespace posesynth {
 namespace {
@@ -200,6 +204,10 @@ int Run() {
                 ": the average must start before the last step (below "
                 "--cnn_steps=" +
                 std::to_string(FLAGS_cnn_steps) + "), or -1 for none");
+  }
+  if (!(FLAGS_cnn_probability_dropout >= 0.0 &&
+        FLAGS_cnn_probability_dropout <= 1.0)) {
+    throw Error("--cnn_probability_dropout must be in [0, 1]");
   }
   ConfigureAllocatorForTorch(FLAGS_cnn_threads);
   RasterizeOnTheDrawingThread();
@@ -221,9 +229,11 @@ int Run() {
   for (int obj_id : val_obj_ids) {
     val_models[obj_id] = val_dataset.LoadModel(obj_id);
   }
-  const std::vector<TrainingInstance> train_images = LoadTrainingInstances(
+  std::vector<TrainingInstance> train_images = LoadTrainingInstances(
       train_dataset, FLAGS_cnn_train_split, FLAGS_cnn_train_max_images,
       train_objects, forest, "training images", "cnn_train_max_images");
+  DropProbabilityPixels(train_images, FLAGS_cnn_probability_dropout,
+                        Rng(FLAGS_cnn_seed).Fork(3).seed());
   // Sec. 4.2: validation on "100 randomly selected frames", drawn once.
   Rng validation_draw = Rng(FLAGS_cnn_seed).Fork(2);
   const ValidationSet val_set =

@@ -5,6 +5,7 @@
 
 #include "posesynth/core/error.h"
 #include "posesynth/core/progress_bar.h"
+#include "posesynth/core/rng.h"
 #include "posesynth/energy/shifted_depth.h"
 #include "posesynth/estimate/ceres_refinement.h"
 #include "posesynth/estimate/dataset_runner.h"
@@ -77,6 +78,31 @@ std::vector<TrainingInstance> LoadTrainingInstances(
                 ": no image shows any of the objects");
   }
   return instances;
+}
+
+void DropProbabilityPixels(std::vector<TrainingInstance>& instances,
+                           double max_share, uint64_t seed) {
+  if (!(max_share >= 0.0 && max_share <= 1.0)) {
+    throw Error("the probability dropout's largest share must be in [0, 1]");
+  }
+  if (max_share == 0.0) return;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    TrainingInstance& instance = instances[i];
+    Rng rng = Rng(seed).Fork(i);
+    const double share = rng.Uniform(0.0, max_share);
+    // The Mats of the copy share the frame's pixels but the probability's.
+    auto own =
+        std::make_shared<ObjectPrediction>(*instance.observation.prediction);
+    own->probability = own->probability.clone();
+    for (int y = 0; y < own->probability.rows; ++y) {
+      float* row = own->probability.ptr<float>(y);
+      for (int x = 0; x < own->probability.cols; ++x) {
+        if (rng.Uniform() < share) row[x] = 0.0f;
+      }
+    }
+    instance.observation.prediction = own.get();
+    instance.own_prediction = std::move(own);
+  }
 }
 
 std::vector<TrainingExample> MakeTrainingExamples(

@@ -245,6 +245,17 @@ TEST_F(TrainCnnAppTest, AnAverageAfterTheLastStepIsNamedAndExitsWithOne) {
   EXPECT_FALSE(fs::exists(*dir_ + "/unused_average/checkpoint.pstrain"));
 }
 
+TEST_F(TrainCnnAppTest, AProbabilityDropoutAboveOneIsNamedAndExitsWithOne) {
+  const std::string log = *dir_ + "/dropout_log.txt";
+  EXPECT_EQ(RunApp(Flags(1, *dir_ + "/unused_dropout") +
+                       " --cnn_probability_dropout=1.5",
+                   log),
+            1);
+  EXPECT_NE(ReadText(log).find("--cnn_probability_dropout must be in [0, 1]"),
+            std::string::npos)
+      << ReadText(log);
+}
+
 TEST_F(TrainCnnAppTest, UnknownGlobalPoolIsNamedAndExitsWithOne) {
   const std::string log = *dir_ + "/unknown_pool_log.txt";
   EXPECT_EQ(

@@ -122,6 +122,60 @@ TEST_F(TrainingInstanceTest, NoImageShowingTheObjectsIsAnErrorNamingTheSplit) {
   }
 }
 
+TEST_F(TrainingInstanceTest, ProbabilityDropoutZeroesAShareOfEachOwnCopy) {
+  const std::map<int, TrainingObject> objects =
+      LoadTrainingObjects(*dataset_, {4, 15}, "cnn_train_obj_ids");
+  std::vector<TrainingInstance> instances = Load(objects);
+  ASSERT_GT(instances.size(), 2u);
+  const auto zero_share = [](const cv::Mat& probability) {
+    return 1.0 - static_cast<double>(cv::countNonZero(probability)) /
+                     probability.total();
+  };
+  std::vector<const ObjectPrediction*> frames;
+  std::vector<double> before;
+  for (const TrainingInstance& instance : instances) {
+    frames.push_back(instance.observation.prediction);
+    before.push_back(zero_share(instance.observation.prediction->probability));
+  }
+  // No share: nothing changes.
+  DropProbabilityPixels(instances, 0.0, 5);
+  for (size_t i = 0; i < instances.size(); ++i) {
+    EXPECT_EQ(instances[i].observation.prediction, frames[i]);
+    EXPECT_EQ(instances[i].own_prediction, nullptr);
+  }
+  std::vector<TrainingInstance> again = instances;
+  DropProbabilityPixels(instances, 0.8, 5);
+  DropProbabilityPixels(again, 0.8, 5);
+  double spread_low = 1.0, spread_high = 0.0;
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const ObjectPrediction& own = *instances[i].observation.prediction;
+    ASSERT_EQ(&own, instances[i].own_prediction.get());
+    // The frame's prediction is left as it was.
+    EXPECT_DOUBLE_EQ(zero_share(frames[i]->probability), before[i]);
+    // Zeros only added, each pixel otherwise the frame's, the trees' kept.
+    cv::Mat kept;
+    cv::compare(own.probability, frames[i]->probability, kept, cv::CMP_EQ);
+    cv::Mat zeroed;
+    cv::compare(own.probability, 0.0f, zeroed, cv::CMP_EQ);
+    EXPECT_EQ(cv::countNonZero(kept | zeroed), static_cast<int>(kept.total()));
+    EXPECT_EQ(own.tree_probability[0].data,
+              frames[i]->tree_probability[0].data);
+    const double added = zero_share(own.probability) - before[i];
+    EXPECT_GE(added, 0.0);
+    EXPECT_LE(added, 0.8);
+    spread_low = std::min(spread_low, added);
+    spread_high = std::max(spread_high, added);
+    // The same seed, the same pixels.
+    cv::Mat same;
+    cv::compare(own.probability, again[i].observation.prediction->probability,
+                same, cv::CMP_EQ);
+    EXPECT_EQ(cv::countNonZero(same), static_cast<int>(same.total()));
+  }
+  // Each instance draws its own share.
+  EXPECT_GT(spread_high - spread_low, 0.05);
+  EXPECT_THROW(DropProbabilityPixels(instances, 1.5, 5), Error);
+}
+
 TEST_F(TrainingInstanceTest, ExamplesMakeTheEnergysInputsAndItsFixedTerm) {
   const std::map<int, TrainingObject> objects =
       LoadTrainingObjects(*dataset_, {15}, "cnn_train_obj_ids");

@@ -31,6 +31,9 @@ struct TrainingInstance {
   const TrainingObject* object = nullptr;
   Pose truth;
   Observation observation;
+  // The instance's own copy of its object's prediction where training
+  // changes it (DropProbabilityPixels); null: the frame's.
+  std::shared_ptr<const ObjectPrediction> own_prediction;
 };
 
 // The instances of `objects` in the first max_images images of the split
@@ -45,6 +48,19 @@ std::vector<TrainingInstance> LoadTrainingInstances(
     const BopDataset& dataset, const std::string& split, int max_images,
     const std::map<int, TrainingObject>& objects, const Forest& forest,
     const std::string& label, const std::string& max_images_flag);
+
+// posesynth's probability dropout (not in the paper): for each instance a
+// share u ~ U(0, max_share) of its pixels, each with probability u, gets the
+// object's combined probability p(c | q) = 0 (the CNN energy's channel 4 at
+// -1 there), drawn once from Rng(seed).Fork(index), the same in every step.
+// The trees' own probabilities, which choose the coordinates, are kept. So
+// the network also learns from truths on which the forest marks little of
+// the object, as it does on the real egg box (docs/cnn_energy_probe.md,
+// "The real egg box"). The frames' predictions are left as they are; each
+// changed instance points at its own copy. max_share 0 changes nothing.
+// Throws posesynth::Error for max_share outside [0, 1].
+void DropProbabilityPixels(std::vector<TrainingInstance>& instances,
+                           double max_share, uint64_t seed);
 
 // The trainer's view of each instance: its ground truth and the network
 // inputs of poses on it (energy.MakeInput); with residual, the fixed part
