@@ -30,18 +30,13 @@ std::vector<double> ChannelSwapEnergies(CnnEnergy& energy,
   return energy.NetworkEnergies(swapped);
 }
 
-std::vector<double> EnergiesWithChannelSet(CnnEnergy& energy,
-                                           const Observation& observation,
-                                           const std::vector<Pose>& poses,
-                                           int channel, float value,
-                                           RenderRegion region) {
+CnnInput WithChannelSet(CnnInput input, int channel, float value,
+                        RenderRegion region) {
   constexpr int kRenderedMask = 2;
   if (channel < 0 || channel >= CnnEnergy::kNumChannels) {
-    throw Error("EnergiesWithChannelSet: channel " + std::to_string(channel) +
+    throw Error("WithChannelSet: channel " + std::to_string(channel) +
                 " is not one of 0..5");
   }
-  if (poses.empty()) return {};
-  CnnInput input = energy.MakeInput(observation, poses);
   for (int k = 0; k < input.batch; ++k) {
     for (int row = 0; row < input.size_px; ++row) {
       for (int col = 0; col < input.size_px; ++col) {
@@ -52,7 +47,7 @@ std::vector<double> EnergiesWithChannelSet(CnnEnergy& energy,
       }
     }
   }
-  return energy.NetworkEnergies(input);
+  return input;
 }
 
 }  // namespace posesynth

@@ -184,8 +184,9 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
             options.path_points);
   if (options.estimate_channel_swaps && record.a.found) {
     const Pose& estimate = record.a.estimate;
-    const std::vector<double> f = cnn_a->NetworkEnergies(
-        cnn_a->MakeInput(observation, {truth, estimate}));
+    // One render of each: inputs 0 (the truth) and 1 (the estimate).
+    const CnnInput both = cnn_a->MakeInput(observation, {truth, estimate});
+    const std::vector<double> f = cnn_a->NetworkEnergies(both);
     record.truth_network_energy_a = f[0];
     record.estimate_network_energy_a = f[1];
     record.swap_to_estimate_a =
@@ -193,17 +194,14 @@ EnergyProbeRecord ProbeInstance(PoseEstimator& estimator_a,
     record.swap_to_truth_a =
         ChannelSwapEnergies(*cnn_a, observation, estimate, {truth});
     constexpr int kProbability = 4, kCoordinates = 5;
-    const std::vector<Pose> both = {truth, estimate};
-    const std::vector<double> inside = EnergiesWithChannelSet(
-        *cnn_a, observation, both, kProbability, -1.0f, RenderRegion::kOutside);
+    const std::vector<double> inside = cnn_a->NetworkEnergies(
+        WithChannelSet(both, kProbability, -1.0f, RenderRegion::kOutside));
     record.truth_probability_inside_energy_a = inside[0];
     record.estimate_probability_inside_energy_a = inside[1];
-    record.truth_exact_probability_energy_a =
-        EnergiesWithChannelSet(*cnn_a, observation, {truth}, kProbability, 1.0f,
-                               RenderRegion::kInside)[0];
-    record.truth_exact_coordinates_energy_a =
-        EnergiesWithChannelSet(*cnn_a, observation, {truth}, kCoordinates, 0.0f,
-                               RenderRegion::kInside)[0];
+    record.truth_exact_probability_energy_a = cnn_a->NetworkEnergies(
+        WithChannelSet(both, kProbability, 1.0f, RenderRegion::kInside))[0];
+    record.truth_exact_coordinates_energy_a = cnn_a->NetworkEnergies(
+        WithChannelSet(both, kCoordinates, 0.0f, RenderRegion::kInside))[0];
   }
   if (!options.profile_offsets_px.empty()) {
     const std::vector<Pose> profile = AxisProfilePoses(

@@ -91,8 +91,8 @@ TEST_F(ChannelSwapTest, SetsAChannelInsideOrOutsideTheRenderOnly) {
   const std::vector<Pose> poses = {frame_.truth, Moved()[0]};
   const auto set = [&](CnnEnergy& energy, int channel, float value,
                        RenderRegion region) {
-    return EnergiesWithChannelSet(energy, frame_.observation(), poses, channel,
-                                  value, region);
+    return energy.NetworkEnergies(WithChannelSet(
+        energy.MakeInput(frame_.observation(), poses), channel, value, region));
   };
   const auto expect_near = [](double a, double b, const char* what) {
     EXPECT_NEAR(a, b, 1e-6 * (1 + std::abs(b))) << what;

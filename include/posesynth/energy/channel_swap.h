@@ -29,22 +29,19 @@ std::vector<double> ChannelSwapEnergies(CnnEnergy& energy,
                                         const Pose& reference,
                                         const std::vector<Pose>& poses);
 
-// Where EnergiesWithChannelSet sets a channel: the window pixels the pose's
+// Where WithChannelSet sets a channel: the window pixels the pose's
 // rendered mask (channel 2) covers (> 0) or those it does not (< 0).
 enum class RenderRegion { kInside, kOutside };
 
-// The networks' energies at `poses` with input channel `channel` set to
-// `value` in `region` of each pose's render, the other channels as they
-// are. Outside, for the probability (channel 4) and value -1: f without the
-// forest's evidence beyond the silhouette, where Brachmann's energy reads
-// nothing; inside, the probability at +1 or the coordinates (channel 5) at
-// 0: f as if the forest were right on the silhouette. The alpha E_B term
-// is left out, as above. Throws posesynth::Error for a channel outside
-// 0..5.
-std::vector<double> EnergiesWithChannelSet(CnnEnergy& energy,
-                                           const Observation& observation,
-                                           const std::vector<Pose>& poses,
-                                           int channel, float value,
-                                           RenderRegion region);
+// `input` (CnnEnergy::MakeInput's) with channel `channel` set to `value` in
+// `region` of each pose's render, the other channels as they are; the
+// networks' energies on it (CnnEnergy::NetworkEnergies) say what f reads of
+// that channel there. Outside, for the probability (channel 4) and value
+// -1: f without the forest's evidence beyond the silhouette, where
+// Brachmann's energy reads nothing; inside, the probability at +1 or the
+// coordinates (channel 5) at 0: f as if the forest were right on the
+// silhouette. Throws posesynth::Error for a channel outside 0..5.
+CnnInput WithChannelSet(CnnInput input, int channel, float value,
+                        RenderRegion region);
 
 }  // namespace posesynth

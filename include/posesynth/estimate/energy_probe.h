@@ -103,7 +103,7 @@ struct EnergyProbeRecord {
   double truth_network_energy_a = 0.0, estimate_network_energy_a = 0.0;
   std::vector<double> swap_to_estimate_a, swap_to_truth_a;
   // f(H_gt), f(H_a) with the probability channel -1 outside each pose's
-  // render (EnergiesWithChannelSet): f without the forest's evidence beyond
+  // render (WithChannelSet): f without the forest's evidence beyond
   // the silhouette; and f(H_gt) with the forest right on the truth's render,
   // the probability +1 there or the coordinates' error 0.
   double truth_probability_inside_energy_a = 0.0;
